@@ -1,0 +1,244 @@
+"""I/O layer: LAMMPS dumps and logs in, packings and tables out.
+
+Everything that touches a path lives here or in ``analysis.steps``; the numerical core never
+does. Writers are atomic: they write a temporary file beside the target and ``os.replace``
+it, so an output is either complete or absent, never half-written.
+
+Packing folder layout (one per state point, ``results/packings/{sp}/``):
+
+- ``final.dump``    LAMMPS ``dump custom``: ``id x y z radius ix iy iz`` and the box.
+- ``contacts.dump`` LAMMPS ``dump local``: ``id1 id2`` and the contact force terms
+  (``fn`` normal and ``ft`` tangential magnitude in N, ``overlap`` in m).
+- ``thermo.csv``    the thermo log (step, time, phi, p*, e*, ...).
+- ``summary.json``  the summary record, with provenance.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from analysis.packing import Packing
+
+STATE_POINT_COLUMNS = ["mu", "Gamma", "phi_i", "N", "seed"]
+
+
+class DumpFormatError(ValueError):
+    """A dump or table file does not have the expected content."""
+
+
+# --------------------------------------------------------------------------- atomic writers
+def _atomic_path(path: Path):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    return path, Path(tmp)
+
+
+def _json_default(obj):
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj)}")
+
+
+def _clean_json(obj):
+    """Map non-finite floats to strings so the JSON stays standard ('inf', 'nan')."""
+    if isinstance(obj, float | np.floating) and not math.isfinite(obj):
+        return "inf" if obj > 0 else ("-inf" if obj < 0 else "nan")
+    if isinstance(obj, Mapping):
+        return {str(k): _clean_json(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean_json(v) for v in obj]
+    return obj
+
+
+def atomic_write_json(obj: Mapping[str, Any], path) -> None:
+    """Write ``obj`` as indented JSON, atomically. Infinite floats become the string 'inf'."""
+    path, tmp = _atomic_path(path)
+    try:
+        with open(tmp, "w") as fh:
+            json.dump(_clean_json(obj), fh, indent=2, sort_keys=False, default=_json_default)
+            fh.write("\n")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def atomic_write_csv(df: pd.DataFrame, path, provenance: Mapping[str, Any] | None = None) -> None:
+    """Write a table atomically; provenance (if given) goes to ``<path>.provenance.json``.
+
+    The CSV itself stays a plain table that pandas, numpy or a spreadsheet read directly.
+    """
+    path, tmp = _atomic_path(path)
+    try:
+        df.to_csv(tmp, index=False, float_format="%.10g")
+        if provenance is not None:
+            atomic_write_json(provenance, provenance_path(path))
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def provenance_path(path) -> Path:
+    path = Path(path)
+    return path.with_name(path.name + ".provenance.json")
+
+
+def atomic_savefig(fig, path, **kwargs) -> None:
+    """``fig.savefig`` to a temporary file, then rename onto ``path``."""
+    path = Path(path)
+    path, tmp = _atomic_path(path.with_suffix(path.suffix))
+    try:
+        fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", **kwargs)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+# --------------------------------------------------------------------------- LAMMPS dumps
+def read_lammps_dump(path) -> tuple[dict[str, Any], pd.DataFrame]:
+    """Read the last frame of a LAMMPS text dump (``dump custom`` or ``dump local``).
+
+    Returns
+    -------
+    header : dict with ``timestep`` (int), and for atom dumps ``box_lo`` (3,),
+        ``box_length`` (3,), ``periodic`` (3 bools), or for local dumps the box too.
+    table : DataFrame with one column per dumped quantity, named as in the ``ITEM:`` line.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"dump file not found: {path}")
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    starts = [k for k, line in enumerate(lines) if line.startswith("ITEM: TIMESTEP")]
+    if not starts:
+        raise DumpFormatError(f"{path}: no 'ITEM: TIMESTEP' line, not a LAMMPS text dump")
+    lines = lines[starts[-1] :]
+    header: dict[str, Any] = {}
+    k = 0
+    columns = None
+    n_rows = None
+    while k < len(lines):
+        line = lines[k]
+        if line.startswith("ITEM: TIMESTEP"):
+            header["timestep"] = int(lines[k + 1].split()[0])
+            k += 2
+        elif line.startswith("ITEM: NUMBER OF"):
+            n_rows = int(lines[k + 1].split()[0])
+            k += 2
+        elif line.startswith("ITEM: BOX BOUNDS"):
+            flags = line.split()[3:]
+            if any(f in ("xy", "xz", "yz") for f in flags):
+                raise DumpFormatError(f"{path}: triclinic boxes are not supported")
+            bounds = np.array([[float(v) for v in lines[k + 1 + a].split()[:2]] for a in range(3)])
+            header["box_lo"] = bounds[:, 0]
+            header["box_length"] = bounds[:, 1] - bounds[:, 0]
+            header["periodic"] = [f == "pp" for f in flags[:3]] if flags else [True] * 3
+            k += 4
+        elif line.startswith("ITEM: ATOMS") or line.startswith("ITEM: ENTRIES"):
+            columns = line.split()[2:]
+            k += 1
+            break
+        else:
+            k += 1
+    if columns is None or n_rows is None:
+        raise DumpFormatError(f"{path}: missing 'ITEM: ATOMS/ENTRIES' or 'NUMBER OF' section")
+    body = lines[k : k + n_rows]
+    if len(body) != n_rows:
+        raise DumpFormatError(f"{path}: header announces {n_rows} rows, found {len(body)}")
+    if n_rows:
+        data = np.array([row.split() for row in body], dtype=float)
+        if data.shape[1] != len(columns):
+            raise DumpFormatError(
+                f"{path}: {data.shape[1]} values per row but {len(columns)} column names"
+            )
+    else:
+        data = np.zeros((0, len(columns)))
+    return header, pd.DataFrame(data, columns=columns)
+
+
+ATOM_COLUMNS = ["id", "x", "y", "z", "radius"]
+CONTACT_COLUMNS = ["id1", "id2", "fn", "ft"]
+
+
+def read_packing(folder) -> Packing:
+    """Read ``final.dump`` and ``contacts.dump`` of a packing folder into a ``Packing``.
+
+    Rows are sorted by atom id; contacts become 0-based row indices with i < j.
+    """
+    folder = Path(folder)
+    header, atoms = read_lammps_dump(folder / "final.dump")
+    missing = [c for c in ATOM_COLUMNS if c not in atoms.columns]
+    if missing:
+        raise DumpFormatError(f"{folder / 'final.dump'}: missing columns {missing}")
+    if "box_lo" not in header:
+        raise DumpFormatError(f"{folder / 'final.dump'}: no box bounds")
+    atoms = atoms.sort_values("id", kind="stable")
+    ids = atoms["id"].to_numpy().astype(np.int64)
+    if len(np.unique(ids)) != len(ids):
+        raise DumpFormatError(f"{folder / 'final.dump'}: duplicate atom ids")
+    pairs = np.zeros((0, 2), dtype=np.int64)
+    fn = ft = np.zeros(0)
+    contacts_file = folder / "contacts.dump"
+    if contacts_file.exists():
+        _, con = read_lammps_dump(contacts_file)
+        missing = [c for c in CONTACT_COLUMNS if c not in con.columns]
+        if missing:
+            raise DumpFormatError(f"{contacts_file}: missing columns {missing}")
+        row_of = pd.Series(np.arange(len(ids)), index=ids)
+        a = row_of.reindex(con["id1"].astype(np.int64)).to_numpy()
+        b = row_of.reindex(con["id2"].astype(np.int64)).to_numpy()
+        if np.isnan(a.astype(float)).any() or np.isnan(b.astype(float)).any():
+            raise DumpFormatError(f"{contacts_file}: contact names an atom id not in final.dump")
+        pairs = np.sort(np.stack([a, b], axis=1).astype(np.int64), axis=1)
+        fn = con["fn"].to_numpy()
+        ft = con["ft"].to_numpy()
+        # A pair may be listed once per rank/ghost image (newton off): keep it once.
+        _, first = np.unique(pairs, axis=0, return_index=True)
+        first = np.sort(first)
+        pairs, fn, ft = pairs[first], fn[first], ft[first]
+    return Packing(
+        positions=atoms[["x", "y", "z"]].to_numpy(),
+        radii=atoms["radius"].to_numpy(),
+        box_lo=header["box_lo"],
+        box_length=header["box_length"],
+        ids=ids,
+        contacts=pairs,
+        normal_force=fn,
+        tangential_force=ft,
+    )
+
+
+def read_summary(folder) -> dict[str, Any]:
+    """The ``summary.json`` of a packing folder, with 'inf' strings mapped back to floats."""
+    path = Path(folder) / "summary.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"packing summary not found: {path}")
+    with open(path) as fh:
+        data = json.load(fh)
+
+    def unclean(v):
+        if isinstance(v, str) and v in ("inf", "-inf", "nan"):
+            return float(v)
+        if isinstance(v, dict):
+            return {k: unclean(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [unclean(x) for x in v]
+        return v
+
+    return unclean(data)

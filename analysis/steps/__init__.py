@@ -1,0 +1,37 @@
+"""Step layer: one function per workflow step, called by ``workflow/scripts/<step>.py``.
+
+Each step reads its inputs, calls the numerical core and writes its outputs atomically.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import sys
+from pathlib import Path
+
+
+@contextlib.contextmanager
+def redirect_log(log_path):
+    """Send stdout, stderr and ``logging`` of a step to its Snakemake log file."""
+    if log_path is None:
+        yield
+        return
+    log_path = Path(str(log_path))
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(log_path, "w", buffering=1) as fh:
+        handler = logging.StreamHandler(fh)
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+        root = logging.getLogger()
+        root.addHandler(handler)
+        root.setLevel(logging.INFO)
+        old_out, old_err = sys.stdout, sys.stderr
+        sys.stdout = sys.stderr = fh
+        try:
+            yield
+        except BaseException:
+            logging.getLogger("analysis").exception("step failed")
+            raise
+        finally:
+            sys.stdout, sys.stderr = old_out, old_err
+            root.removeHandler(handler)

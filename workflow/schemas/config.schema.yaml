@@ -1,0 +1,278 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: jammed-matter entropy campaign
+description: >
+  The contract of a campaign. Every key is described, defaulted and bounded here; unknown
+  keys are errors. Lengths in metres, stresses in pascals, times in the elastic time
+  t0 = d sqrt(rho / G) unless stated.
+type: object
+additionalProperties: false
+properties:
+  results_dir:
+    type: string
+    default: results
+    minLength: 1
+    description: Folder (relative to the working directory) that receives every output.
+
+  material:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Grains. Defaults are the paper's glass beads.
+    properties:
+      diameter:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 1.0e-4
+        description: Grain diameter d in metres (paper 100 um).
+      shear_modulus:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e13
+        default: 2.9e10
+        description: Shear modulus G in Pa (paper 29 GPa).
+      poisson_ratio:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 0.5
+        default: 0.2
+        description: Poisson ratio nu (paper 0.2).
+      density:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e5
+        default: 2500
+        description: Grain mass density rho in kg/m^3 (glass 2500).
+      restitution:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.3
+        description: >
+          Normal coefficient of restitution e used to set the contact damping gamma_n
+          (and gamma_t = gamma_n / 2). A dissipative value drains kinetic energy so that
+          the packing reaches mechanical equilibrium; it does not enter the static forces.
+
+  sweep:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The state points: the cartesian product mu x Gamma x phi_i x seeds, each with N grains.
+    properties:
+      N:
+        type: integer
+        minimum: 32
+        maximum: 10000000
+        default: 400
+        description: Number of grains per packing (paper 10,000).
+      mu:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.0, .inf]
+        description: >
+          Coulomb friction coefficients. `.inf` is infinite friction, run with the largest
+          xmu LAMMPS accepts (1e4); both values are recorded.
+      Gamma:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0}
+        default: [1.0e-3]
+        description: >
+          Compression rates, dimensionless: Gamma = -t0 dlnV/dt, the volumetric strain rate
+          in units of the elastic time t0 = d sqrt(rho/G).
+      phi_i:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0.05, maximum: 0.64}
+        default: [0.4]
+        description: Initial (gas) volume fractions, below random close packing.
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 900000000}
+        default: [1]
+        description: Replica seeds; each seed gives an independent initial gas.
+
+  protocol:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Numerical protocol of the compression.
+    properties:
+      timestep:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 2.0
+        default: 0.5
+        description: MD timestep in units of t0.
+      neighbor_skin:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 0.1
+        description: Neighbour-list skin in units of d (LAMMPS' SI default of 1 mm is 10 d).
+      strain_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 2.0e-3
+        description: >
+          First volumetric strain step (|dlnV|) of the stop-and-relax refinement; halved at
+          every reversal between compression and decompression.
+      relax_steps:
+        type: integer
+        minimum: 100
+        maximum: 100000000
+        default: 20000
+        description: Most MD steps of one relaxation at fixed volume.
+      check_every:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        default: 100
+        description: Steps between checks of the stopping criteria and progress lines.
+      checkpoint_every:
+        type: integer
+        minimum: 100
+        maximum: 100000000
+        default: 20000
+        description: Steps between LAMMPS restart checkpoints during compression.
+
+  jamming:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      When a packing counts as jammed: after relaxation at fixed volume the reduced pressure
+      p* = p / G lies in [p_min, p_max] and the reduced kinetic energy
+      e* = E_kin / (N V_g G) is below ke_tol.
+    properties:
+      p_min:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-2
+        default: 1.0e-8
+        description: Smallest relaxed p* that counts as a jammed (load-bearing) packing.
+      p_max:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-2
+        default: 2.0e-6
+        description: >
+          Largest relaxed p*; compression stops and relaxes once p* exceeds it.
+          For Hertz contacts p* ~ (delta/d)^(3/2), so 2e-6 keeps the mean overlap
+          well below 1e-3 d.
+      ke_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-3
+        default: 1.0e-14
+        description: Reduced kinetic energy e* below which a relaxation has ended.
+      max_refinements:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 40
+        description: Most stop-and-relax cycles before the run is declared not jammed.
+      max_steps:
+        type: integer
+        minimum: 1000
+        maximum: 10000000000
+        default: 5000000
+        description: MD step budget of one packing; exceeding it fails the state point.
+      rattler_min_contacts:
+        type: integer
+        minimum: 1
+        maximum: 12
+        default: 4
+        description: >
+          Particles with fewer force-carrying contacts than this are rattlers, removed
+          iteratively before Z is counted.
+      force_tol:
+        type: number
+        minimum: 0
+        maximum: 1.0
+        default: 1.0e-6
+        description: >
+          A contact carries force when its normal force exceeds force_tol times the mean
+          normal force.
+      gap_tol:
+        type: number
+        minimum: 0
+        maximum: 0.1
+        default: 1.0e-3
+        description: Geometric contact when the surface gap is at most gap_tol d (for z).
+
+  lammps:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: How LAMMPS is launched.
+    properties:
+      executable:
+        type: string
+        minLength: 1
+        default: lmp
+        description: LAMMPS executable (the `lmp` of the lammps wheel by default).
+      mpiexec:
+        type: string
+        default: mpiexec
+        description: MPI launcher used when mpi_ranks > 1.
+      mpi_ranks:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 1
+        description: MPI ranks per LAMMPS run (also the rule's `threads` and SLURM tasks).
+      omp_threads:
+        type: integer
+        minimum: 1
+        maximum: 256
+        default: 1
+        description: OpenMP threads per rank (OPENMP package, `-sf omp`) when above 1.
+      runtime_minutes:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 60
+        description: Wall-time request of one packing on a cluster (SLURM `runtime`).
+      mem_mb:
+        type: integer
+        minimum: 100
+        maximum: 10000000
+        default: 2000
+        description: Memory request of one packing on a cluster (SLURM `mem_mb`).
+
+  fluctuations:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Voronoi volume fluctuations (issue 3).
+    properties: {}
+
+  equation_of_state:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Compactivity and entropy (issue 3).
+    properties: {}
+
+  shannon:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Shannon entropy of Voronoi cluster classes (issue 4).
+    properties: {}
+
+  meso:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Mesoscopic Z-ensemble theory (issue 5).
+    properties: {}
