@@ -260,8 +260,89 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: Compactivity and entropy (issue 3).
-    properties: {}
+    description: >
+      Compactivity X(phi), Eq. (1), and entropy s(phi), Eq. (2), per Z(mu) line, from the
+      fluctuation densities (issue 3). X in V_g/lambda, s in lambda.
+    properties:
+      sigma2_model:
+        type: string
+        enum: [collapse, per_line]
+        default: collapse
+        description: >
+          Smooth model of the fluctuation density sigma2(phi) that is integrated.
+          `collapse`: one weighted fit ln sigma2 = poly(phi) to the packings of all Z (the
+          paper finds they collapse onto one curve). `per_line`: the same fit on each Z line
+          separately.
+      degree:
+        type: integer
+        minimum: 0
+        maximum: 4
+        default: 1
+        description: >
+          Polynomial degree of the ln sigma2(phi) fit (1 = exponential form), capped at the
+          number of distinct phi values minus 1 of the fitted set.
+      phi_rlp:
+        type: string
+        enum: [lowest, theory]
+        default: lowest
+        description: >
+          Lower limit phi_RLP of Eq. (1), where X is infinite, per Z line: the lowest phi of
+          the line's packings (`lowest`), or the theory value Z/(Z + 2 sqrt 3) (`theory`).
+          Lines with phi_RLP >= phi_RCP are not integrated (warning).
+      phi_rcp_source:
+        type: string
+        enum: [value, mu0]
+        default: value
+        description: >
+          Upper limit phi_RCP of Eq. (2): the value `phi_rcp` (`value`) or the mean phi of
+          the mu = 0 packings (`mu0`).
+      phi_rcp:
+        type: number
+        exclusiveMinimum: 0.3
+        exclusiveMaximum: 0.75
+        default: 0.634
+        description: phi_RCP used when phi_rcp_source is `value` (6/(6 + 2 sqrt 3) = 0.634).
+      s_rcp_source:
+        type: string
+        enum: [shannon, value]
+        default: shannon
+        description: >
+          Integration constant s(phi_RCP) of Eq. (2). `shannon`: the mean Shannon entropy s
+          of the mu = 0 packings in results/tables/shannon_entropy.csv (then a rule input),
+          falling back to `s_rcp` (warning, recorded) if it has no finite value. `value`:
+          `s_rcp`, and the Shannon table is not an input.
+      s_rcp:
+        type: number
+        minimum: -100
+        maximum: 100
+        default: 1.1
+        description: s(phi_RCP) in units of lambda when not taken from the Shannon table (paper 1.1).
+      s_rcp_err:
+        type: number
+        minimum: 0
+        maximum: 100
+        default: 0.0
+        description: Uncertainty of the configured s_rcp, propagated into s_err.
+      n_grid:
+        type: integer
+        minimum: 5
+        maximum: 100000
+        default: 201
+        description: Nodes of the phi grid of each line (phi_RLP to max(line's phi, phi_RCP)).
+      n_boot:
+        type: integer
+        minimum: 0
+        maximum: 100000
+        default: 200
+        description: >
+          Bootstrap replicas for X_err and s_err (packings resampled within each line,
+          sigma2 perturbed by sigma2_err); 0 leaves the errors NaN.
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 1
+        description: Seed of the bootstrap random generator.
 
   shannon:
     type: object

@@ -1,0 +1,329 @@
+r"""Equations of state from volume fluctuations: compactivity X(phi), Eq. 1, entropy s(phi), Eq. 2.
+
+Units: volumes in V_g (grain volume), lambda = 1. X is in units of V_g / lambda, s in units of
+lambda, the fluctuation density sigma2 = var(W_n)/n in V_g^2 per particle.
+
+Formulas
+--------
+Eq. (1), along one Z(mu) line (packings of one friction mu)::
+
+    1/X(phi) = I(phi) = \int_{phi_RLP}^{phi} dphi' / (phi'^2 sigma2(phi'))
+
+so X -> infinity at phi_RLP (I = 0) and X decreases monotonically above it (the integrand is
+positive).
+
+Eq. (2), from 1/X = -phi^2 ds/dphi::
+
+    s(phi) - s(phi_RCP) = \int_{phi}^{phi_RCP} I(phi') / phi'^2 dphi'
+
+which is positive below phi_RCP: s falls from its maximum at phi_RLP towards RCP. Substituting
+Eq. (1) makes it a double integral; exchanging the order of integration reduces it to one
+integral, used here as an independent reference (``entropy_quad``)::
+
+    s(phi) - s(phi_RCP) = (1/phi - 1/phi_RCP) I(phi)
+                          + \int_{phi}^{phi_RCP} f(u) (1/u - 1/phi_RCP) du,   f = 1/(u^2 sigma2)
+
+The production path (``eos_on_grid``) integrates both stages with cumulative Simpson
+quadrature (``scipy.integrate.cumulative_simpson``) on one fine grid that starts at phi_RLP and
+has phi_RCP as a node, vectorised over bootstrap replicas.
+
+Model of sigma2(phi)
+--------------------
+The measured fluctuation densities are noisy and sparse (a few packings per line), so they
+are not interpolated point to point: a smooth log-polynomial is fitted by weighted linear least
+squares (``numpy.polyfit``)::
+
+    ln sigma2(phi) = sum_k a_k (phi - phi0)^k,   k = 0..degree
+
+with weights 1/sd(ln sigma2) = sigma2 / sigma2_err (delta method). degree 1 is the exponential
+form sigma2 = A exp(b (phi - phi0)); it keeps sigma2 > 0 everywhere, including where it is
+extrapolated. ``phi0`` (the weighted mean phi) centres the fit so the coefficients are nearly
+uncorrelated. The same form serves the "collapse" model (one fit to all packings of all Z, as
+the paper finds the fluctuation densities collapse) and the "per_line" model (one fit per Z
+line). The degree is capped at (number of distinct phi) - 1.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate
+
+SQRT3 = np.sqrt(3.0)
+SIGMA2_MODELS = ("collapse", "per_line")
+
+
+def phi_rlp_theory(Z):
+    """Mesoscopic-theory RLP volume fraction phi_RLP = Z / (Z + 2 sqrt 3) (X -> infinity limit)."""
+    Z = np.asarray(Z, dtype=float)
+    return Z / (Z + 2.0 * SQRT3)
+
+
+def check_limits(phi_rlp: float, phi_rcp: float) -> None:
+    """Raise ValueError unless 0 < phi_RLP < phi_RCP < 1."""
+    if not (np.isfinite(phi_rlp) and np.isfinite(phi_rcp)):
+        raise ValueError(f"phi_RLP={phi_rlp} and phi_RCP={phi_rcp} must be finite")
+    if not 0.0 < phi_rlp < phi_rcp < 1.0:
+        raise ValueError(
+            f"need 0 < phi_RLP < phi_RCP < 1, got phi_RLP={phi_rlp:.6g}, phi_RCP={phi_rcp:.6g}"
+        )
+
+
+# --------------------------------------------------------------------------- sigma2 model
+@dataclass(frozen=True)
+class LogPolyFit:
+    """ln sigma2(phi) = polyval(coef, phi - phi0); coef highest power first (numpy.polyfit order).
+
+    cov is the coefficient covariance from the stated sigma2_err alone (not rescaled by
+    chi2/dof; multiply by ``chi2_dof`` for the scatter-scaled one). chi2 is the weighted sum
+    of squared residuals in ln sigma2, dof = n_points - (degree + 1).
+    """
+
+    coef: np.ndarray
+    cov: np.ndarray
+    phi0: float
+    chi2: float
+    dof: int
+    n_points: int
+
+    @property
+    def degree(self) -> int:
+        return len(self.coef) - 1
+
+    @property
+    def chi2_dof(self) -> float:
+        return self.chi2 / self.dof if self.dof > 0 else float("nan")
+
+    def __call__(self, phi):
+        """sigma2 at phi (any shape), V_g^2 per particle."""
+        return np.exp(np.polyval(self.coef, np.asarray(phi, dtype=float) - self.phi0))
+
+    def as_dict(self) -> dict:
+        return {
+            "form": "ln sigma2 = sum_k a_k (phi - phi0)^k, coef highest power first",
+            "degree": self.degree,
+            "phi0": float(self.phi0),
+            "coef": [float(c) for c in self.coef],
+            "coef_err": [float(e) for e in np.sqrt(np.diag(self.cov))],
+            "cov": self.cov.tolist(),
+            "chi2": float(self.chi2),
+            "dof": int(self.dof),
+            "chi2_dof": float(self.chi2_dof),
+            "n_points": int(self.n_points),
+        }
+
+
+def fit_log_sigma2(phi, sigma2, sigma2_err, degree: int = 1, phi0: float | None = None):
+    """Weighted least-squares fit of ln sigma2 against phi (see module docstring).
+
+    Parameters
+    ----------
+    phi, sigma2, sigma2_err : (n,) arrays; sigma2 and sigma2_err > 0 (V_g^2 per particle).
+    degree : requested polynomial degree (>= 0); capped at (distinct phi values) - 1.
+    phi0 : centre of the polynomial; default the weighted mean of phi.
+
+    Returns
+    -------
+    LogPolyFit
+    """
+    phi = np.asarray(phi, dtype=float)
+    sigma2 = np.asarray(sigma2, dtype=float)
+    err = np.asarray(sigma2_err, dtype=float)
+    if not (phi.shape == sigma2.shape == err.shape and phi.ndim == 1):
+        raise ValueError("phi, sigma2 and sigma2_err must be 1-D arrays of one length")
+    if phi.size == 0:
+        raise ValueError("no packings to fit sigma2 to")
+    if int(degree) != degree or degree < 0:
+        raise ValueError(f"degree must be a non-negative integer, got {degree}")
+    bad = ~(np.isfinite(phi) & np.isfinite(sigma2) & np.isfinite(err) & (sigma2 > 0) & (err > 0))
+    if bad.any():
+        raise ValueError("phi, sigma2, sigma2_err must be finite with sigma2 > 0, sigma2_err > 0")
+    y = np.log(sigma2)
+    sd = err / sigma2  # sd of ln sigma2 (delta method)
+    w = 1.0 / sd**2
+    if phi0 is None:
+        phi0 = float(np.sum(w * phi) / np.sum(w))
+    deg = int(min(degree, np.unique(phi).size - 1))
+    x = phi - phi0
+    if deg == 0:
+        # numpy.polyfit(cov=...) needs more points than coefficients; the weighted mean
+        # is the same estimator with variance 1/sum(w).
+        coef = np.array([np.sum(w * y) / np.sum(w)])
+        cov = np.array([[1.0 / np.sum(w)]])
+    elif phi.size > deg + 1:
+        coef, cov = np.polyfit(x, y, deg, w=1.0 / sd, cov="unscaled")
+    else:  # exactly determined: covariance from the normal equations
+        coef = np.polyfit(x, y, deg, w=1.0 / sd)
+        A = np.vander(x, deg + 1)
+        cov = np.linalg.inv(A.T @ (w[:, None] * A))
+    chi2 = float(np.sum(w * (y - np.polyval(coef, x)) ** 2))
+    return LogPolyFit(
+        coef=np.asarray(coef, dtype=float),
+        cov=np.atleast_2d(np.asarray(cov, dtype=float)),
+        phi0=float(phi0),
+        chi2=chi2,
+        dof=int(phi.size - (deg + 1)),
+        n_points=int(phi.size),
+    )
+
+
+def fit_sigma2_model(phi, sigma2, sigma2_err, line, model: str, degree: int = 1):
+    """Fit the sigma2 model: one fit per line index ("per_line") or one shared fit ("collapse").
+
+    Parameters
+    ----------
+    phi, sigma2, sigma2_err : (n,) per packing.
+    line : (n,) integer line index 0..L-1 of each packing.
+    model : "collapse" or "per_line".
+
+    Returns
+    -------
+    list of L LogPolyFit (the same object L times for "collapse").
+    """
+    if model not in SIGMA2_MODELS:
+        raise ValueError(f"unknown sigma2_model {model!r}; expected one of {SIGMA2_MODELS}")
+    line = np.asarray(line)
+    n_lines = int(line.max()) + 1 if line.size else 0
+    if model == "collapse":
+        fit = fit_log_sigma2(phi, sigma2, sigma2_err, degree)
+        return [fit] * n_lines
+    phi, sigma2, sigma2_err = (np.asarray(a, dtype=float) for a in (phi, sigma2, sigma2_err))
+    return [
+        fit_log_sigma2(phi[line == k], sigma2[line == k], sigma2_err[line == k], degree)
+        for k in range(n_lines)
+    ]
+
+
+# --------------------------------------------------------------------------- integration
+def eos_grid(phi_rlp: float, phi_hi: float, phi_rcp: float, n: int = 401) -> np.ndarray:
+    """Increasing grid from phi_RLP to max(phi_hi, phi_RCP), about n nodes, phi_RCP a node.
+
+    Nodes are uniform on [phi_RLP, phi_RCP] and on [phi_RCP, phi_hi] (if phi_hi > phi_RCP)
+    with about the same spacing.
+    """
+    check_limits(phi_rlp, phi_rcp)
+    if n < 5:
+        raise ValueError(f"grid needs at least 5 nodes, got {n}")
+    top = max(phi_hi, phi_rcp)
+    h = (top - phi_rlp) / (n - 1)
+    n_lo = max(int(round((phi_rcp - phi_rlp) / h)), 4) + 1
+    lo = np.linspace(phi_rlp, phi_rcp, n_lo)
+    if top <= phi_rcp:
+        return lo
+    n_hi = max(int(round((top - phi_rcp) / h)), 2) + 1
+    return np.concatenate([lo, np.linspace(phi_rcp, top, n_hi)[1:]])
+
+
+def eos_on_grid(phi, sigma2, phi_rcp: float):
+    """Inverse compactivity and entropy difference on a grid, by cumulative Simpson quadrature.
+
+    Parameters
+    ----------
+    phi : (G,) strictly increasing grid, phi[0] = phi_RLP, with phi_RCP one of its nodes
+        (use ``eos_grid``).
+    sigma2 : (..., G) fluctuation density on the grid (V_g^2 per particle), > 0; leading
+        axes are e.g. bootstrap replicas.
+    phi_rcp : phi_RCP.
+
+    Returns
+    -------
+    inv_X : (..., G) lambda / X in 1/V_g, Eq. (1); 0 at phi_RLP.
+    ds : (..., G) s(phi) - s(phi_RCP) in lambda, Eq. (2); 0 at phi_RCP, > 0 below it.
+    """
+    phi = np.asarray(phi, dtype=float)
+    sigma2 = np.asarray(sigma2, dtype=float)
+    if phi.ndim != 1 or phi.size < 3 or np.any(np.diff(phi) <= 0):
+        raise ValueError("phi grid must be 1-D, strictly increasing, with at least 3 nodes")
+    if sigma2.shape[-1] != phi.size:
+        raise ValueError(f"sigma2 last axis {sigma2.shape[-1]} != grid size {phi.size}")
+    if not np.all(sigma2 > 0):
+        raise ValueError("sigma2 must be positive on the whole grid")
+    check_limits(phi[0], phi_rcp)
+    k_rcp = np.flatnonzero(np.isclose(phi, phi_rcp, rtol=0, atol=1e-12))
+    if k_rcp.size != 1:
+        raise ValueError(f"phi_RCP={phi_rcp} must be a node of the grid (use eos_grid)")
+    inv_x = integrate.cumulative_simpson(1.0 / (phi**2 * sigma2), x=phi, axis=-1, initial=0.0)
+    J = integrate.cumulative_simpson(inv_x / phi**2, x=phi, axis=-1, initial=0.0)
+    ds = J[..., k_rcp] - J
+    return inv_x, ds
+
+
+def inverse_compactivity_quad(phi, sigma2_fn, phi_rlp: float) -> np.ndarray:
+    """Eq. (1) by adaptive quadrature (scipy.integrate.quad) at each phi; reference path.
+
+    sigma2_fn : callable phi -> sigma2 (V_g^2 per particle). phi : (k,). Returns (k,) 1/X.
+    """
+    f = lambda u: 1.0 / (u * u * sigma2_fn(u))  # noqa: E731
+    return np.array(
+        [integrate.quad(f, phi_rlp, p, epsabs=0, epsrel=1e-12)[0] for p in np.atleast_1d(phi)]
+    )
+
+
+def entropy_quad(phi, sigma2_fn, phi_rlp: float, phi_rcp: float) -> np.ndarray:
+    """Eq. (2) by adaptive quadrature, via the single-integral form of the module docstring.
+
+    Returns (k,) s(phi) - s(phi_RCP) in lambda.
+    """
+    check_limits(phi_rlp, phi_rcp)
+    f = lambda u: (1.0 / u - 1.0 / phi_rcp) / (u * u * sigma2_fn(u))  # noqa: E731
+    phi = np.atleast_1d(np.asarray(phi, dtype=float))
+    inv_x = inverse_compactivity_quad(phi, sigma2_fn, phi_rlp)
+    tail = np.array([integrate.quad(f, p, phi_rcp, epsabs=0, epsrel=1e-12)[0] for p in phi])
+    return (1.0 / phi - 1.0 / phi_rcp) * inv_x + tail
+
+
+# --------------------------------------------------------------------------- bootstrap
+def bootstrap_sigma2(
+    phi,
+    sigma2,
+    sigma2_err,
+    line,
+    grids,
+    model: str,
+    degree: int,
+    n_boot: int,
+    rng: np.random.Generator,
+):
+    """Bootstrap replicas of the fitted sigma2 model evaluated on each line's grid.
+
+    Each replica (i) resamples the packings of every line with replacement (same count per
+    line), and (ii) perturbs each drawn sigma2 by its cluster error, multiplicatively so it
+    stays positive: ln sigma2* = ln sigma2 + (sigma2_err/sigma2) * N(0, 1); then refits the
+    model. phi_RLP and phi_RCP (hence the grids) are held fixed: errors are conditional on them.
+
+    Parameters
+    ----------
+    phi, sigma2, sigma2_err, line : (n,) per packing (line = integer index 0..L-1).
+    grids : list of L 1-D arrays, or None for a line whose packings enter the resampling
+        and the fit (e.g. a "collapse" fit) but that is not evaluated.
+    n_boot : number of replicas (>= 0).
+
+    Returns
+    -------
+    list of L arrays of shape (n_boot, G_l) (None where the grid is None).
+    """
+    phi, sigma2, err = (np.asarray(a, dtype=float) for a in (phi, sigma2, sigma2_err))
+    line = np.asarray(line)
+    members = [np.flatnonzero(line == k) for k in range(len(grids))]
+    out = [None if g is None else np.empty((n_boot, len(g))) for g in grids]
+    for b in range(n_boot):
+        idx = np.concatenate([rng.choice(m, size=m.size, replace=True) for m in members])
+        s2 = sigma2[idx] * np.exp(err[idx] / sigma2[idx] * rng.standard_normal(idx.size))
+        fits = fit_sigma2_model(phi[idx], s2, err[idx] * s2 / sigma2[idx], line[idx], model, degree)
+        for k, g in enumerate(grids):
+            if g is not None:
+                out[k][b] = fits[k](g)
+    return out
+
+
+def robust_sd(samples, axis=0) -> np.ndarray:
+    """Half the central 68.27 % interval of bootstrap samples (= sd for a normal), NaN-aware.
+
+    Used instead of the standard deviation because X near phi_RLP is heavy-tailed.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns give NaN
+        lo, hi = np.nanpercentile(samples, [15.865, 84.135], axis=axis)
+    return 0.5 * (hi - lo)

@@ -1,0 +1,67 @@
+"""Figures 1c (phi against X) and 1d (s against phi) from the equation-of-state table.
+
+Both take an ``Axes`` and the table of ``analysis.steps.equation_of_state`` (columns ``mu, Z,
+phi, X, X_err, s, s_err`` and optionally ``extrapolated``) and return the ``Axes``. One curve
+per Z(mu) line with a +-1 sd band; where the sigma2 model is extrapolated beyond the line's
+packings the curve is dashed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _lines(eos_df):
+    """(label, colour, rows) per Z(mu) line, by decreasing Z."""
+    from matplotlib import colormaps
+
+    groups = sorted(eos_df.groupby("mu", sort=True), key=lambda kv: -kv[1]["Z"].iloc[0])
+    cmap = colormaps["viridis"]
+    for k, (mu, rows) in enumerate(groups):
+        colour = cmap(k / max(len(groups) - 1, 1) * 0.9)
+        mu_txt = r"\infty" if np.isinf(mu) else f"{mu:g}"
+        label = rf"$Z = {rows['Z'].iloc[0]:.2f}$ ($\mu = {mu_txt}$)"
+        yield label, colour, rows.sort_values("phi")
+
+
+def _measured(rows):
+    if "extrapolated" in rows:
+        return ~rows["extrapolated"].astype(bool).to_numpy()
+    return np.ones(len(rows), dtype=bool)
+
+
+def plot_compactivity(ax, eos_df):
+    """phi against X (log X axis), one curve per Z, band X +- X_err. Returns ``ax``."""
+    for label, colour, rows in _lines(eos_df):
+        X = rows["X"].to_numpy(float)
+        err = rows["X_err"].to_numpy(float)
+        phi = rows["phi"].to_numpy(float)
+        ok = np.isfinite(X) & (X > 0)
+        meas = _measured(rows) & ok
+        ax.plot(X[ok], phi[ok], color=colour, lw=0.8, ls="--")
+        ax.plot(np.where(meas, X, np.nan), phi, color=colour, lw=1.6, label=label)
+        band = ok & np.isfinite(err)
+        lo = np.clip(X - err, X * 1e-3, None)  # a band reaching X <= 0 is cut on the log axis
+        ax.fill_betweenx(phi[band], lo[band], (X + err)[band], color=colour, alpha=0.25, lw=0)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$X\;[V_g/\lambda]$")
+    ax.set_ylabel(r"$\phi$")
+    ax.legend(fontsize="small", frameon=False)
+    return ax
+
+
+def plot_entropy(ax, eos_df):
+    """s against phi, one curve per Z, band s +- s_err. Returns ``ax``."""
+    for label, colour, rows in _lines(eos_df):
+        s = rows["s"].to_numpy(float)
+        err = rows["s_err"].to_numpy(float)
+        phi = rows["phi"].to_numpy(float)
+        meas = _measured(rows)
+        ax.plot(phi, s, color=colour, lw=0.8, ls="--")
+        ax.plot(phi, np.where(meas, s, np.nan), color=colour, lw=1.6, label=label)
+        band = np.isfinite(err)
+        ax.fill_between(phi[band], (s - err)[band], (s + err)[band], color=colour, alpha=0.25, lw=0)
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$s\;[\lambda]$")
+    ax.legend(fontsize="small", frameon=False)
+    return ax

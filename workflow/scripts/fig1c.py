@@ -1,0 +1,8 @@
+"""Rule `fig1c`: phi against X, one curve per Z."""
+
+from analysis.steps import redirect_log
+from analysis.steps.equation_of_state import fig1c
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with redirect_log(sm.log[0]):
+    fig1c(sm.input.table, sm.output.figure)
