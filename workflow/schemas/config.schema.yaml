@@ -355,5 +355,51 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: Mesoscopic Z-ensemble theory (issue 5).
-    properties: {}
+    description: >
+      Mesoscopic Z-ensemble theory (issue 5, paper Eq. 5): w(z) = 2 sqrt(3) V_g / z,
+      g(z) = C h_z^z on z in [Z, 6]; phi(X) and s_meso(X) in units V_g = lambda = 1.
+      The constant s(phi_RCP) added in Fig. 1e follows equation_of_state.s_rcp_source
+      and equation_of_state.s_rcp.
+    properties:
+      Z:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 4, maximum: 6}
+        default: [4.0, 4.5, 5.0, 5.5, 6.0]
+        description: >
+          Mechanical coordinations Z (lower limit of the z integral), one theory curve each.
+          Z = 6 is the frictionless limit: a single state at z = 6 (phi = phi_RCP).
+      h_z:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.01
+        description: Spacing of states h_z in g(z) = C h_z^z (paper 0.01; theory needs h_z < 1).
+      normalisation:
+        type: string
+        enum: [states, unit_at_rcp, paper, normalised]
+        default: states
+        description: >
+          Constant C of g(z) = C h_z^z. states: C = h_z^-7 (1/h_z states per unit z, weight
+          h_z^(z-6)), derived so that s_meso vanishes at phi_RCP - phi = 0.0142 h_z
+          (proportional to h_z, 1.4e-4 for h_z = 0.01) and is 0 for the frictionless state;
+          unit_at_rcp: C = h_z^-6; paper: C = 1; normalised: integral of g over [Z, 6] is 1.
+      X_min:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 1.0e-6
+        description: Smallest compactivity of the log grid, in V_g / lambda (must be < X_max).
+      X_max:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+6
+        default: 1.0e+6
+        description: Largest compactivity of the log grid, in V_g / lambda.
+      n_X:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 481
+        description: Number of log-spaced compactivities from X_min to X_max (40 per decade).
