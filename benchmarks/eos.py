@@ -1,0 +1,37 @@
+"""Benchmark of the equation_of_state step core (no I/O): fits, grids and bootstrap.
+
+Paper-sized campaign: 5 Z(mu) lines x 20 packings, n_grid = 201, n_boot = 200 (defaults).
+Run: python benchmarks/eos.py
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from analysis.steps.equation_of_state import compute_equation_of_state
+
+
+def table(n_lines=5, n_per_line=20, seed=0):
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k in range(n_lines):
+        Z = 4.0 + 2.0 * k / n_lines
+        lo = Z / (Z + 2 * np.sqrt(3)) + 0.01
+        for j, phi in enumerate(rng.uniform(lo, 0.64, n_per_line)):
+            s2 = 0.01 * np.exp(-30 * (phi - 0.6) + 0.05 * rng.standard_normal())
+            rows.append(dict(mu=10.0**-k, Gamma=1e-3, phi_i=0.4, N=10000, seed=j, phi=phi, Z=Z,
+                             sigma2=s2, sigma2_err=0.05 * s2))  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+if __name__ == "__main__":
+    flu = table()
+    for model in ("collapse", "per_line"):
+        compute_equation_of_state(flu, sigma2_model=model, n_boot=5)  # warm-up
+        t = time.perf_counter()
+        compute_equation_of_state(flu, sigma2_model=model, s_rcp_source="value", n_boot=200)
+        dt = time.perf_counter() - t
+        print(f"{model:9s}: 5 lines x 20 packings, n_grid 201, n_boot 200: {dt:.2f} s")
