@@ -7,18 +7,14 @@
 
 EOS_RESULTS = config["results_dir"]
 EOS_CONFIG = config["equation_of_state"]
-
-
-def equation_of_state_input(wildcards):
-    inputs = {"fluctuations": f"{EOS_RESULTS}/tables/fluctuation_density.csv"}
-    if EOS_CONFIG["s_rcp_source"] == "shannon":
-        inputs["shannon"] = f"{EOS_RESULTS}/tables/shannon_entropy.csv"
-    return inputs
+EOS_INPUT = {"fluctuations": f"{EOS_RESULTS}/tables/fluctuation_density.csv"}
+if EOS_CONFIG["s_rcp_source"] == "shannon":
+    EOS_INPUT["shannon"] = f"{EOS_RESULTS}/tables/shannon_entropy.csv"
 
 
 rule equation_of_state:
     input:
-        unpack(equation_of_state_input),
+        unpack(lambda wildcards: EOS_INPUT),
     output:
         table=f"{EOS_RESULTS}/tables/equation_of_state.csv",
         provenance=f"{EOS_RESULTS}/tables/equation_of_state.csv.provenance.json",
