@@ -5,7 +5,7 @@
 # constant s(phi_RCP)); with "value" the configured s_rcp is used and the Shannon stage is
 # not triggered.
 
-EOS_RESULTS = config["results_dir"]
+EOS_RESULTS = config.get("results_dir", "results")  # schema may drop results_dir
 EOS_CONFIG = config["equation_of_state"]
 EOS_INPUT = {"fluctuations": f"{EOS_RESULTS}/tables/fluctuation_density.csv"}
 if EOS_CONFIG["s_rcp_source"] == "shannon":
