@@ -15,8 +15,11 @@ Quantities
   force-carrying contacts with the remaining particles cannot be in mechanical equilibrium
   and is removed, which can un-stabilise its neighbours, so the rule is applied until no
   particle is removed. Z = 2 M_mech / N_nr with M_mech the force-carrying contacts among the
-  N_nr non-rattlers. The default ``min_contacts = 4`` (d + 1 in d = 3) is the usual choice
-  for frictional and frictionless packings alike (Silbert 2010; Song, Wang, Makse 2008).
+  N_nr non-rattlers. The threshold depends on friction: frictionless spheres need d + 1 = 4
+  non-coplanar contacts (``min_contacts = 4``); with friction two contacts whose forces lie
+  along the chord between the contact points already balance force and torque, so the
+  workflow uses 2 for mu > 0 (config keys ``jamming.rattler_min_contacts_*``). With 4 at
+  mu -> infinity, where Z ~ 4, the iterative rule would empty the whole packing.
 """
 
 from __future__ import annotations

@@ -11,8 +11,10 @@ properties:
     type: string
     default: results
     minLength: 1
-    description: Folder (relative to the working directory) that receives every output.
-
+    pattern: "^[^{}]+$"
+    description: >
+      Folder (relative to the working directory) that receives every table, figure and
+      packing; logs go to logs/.
   material:
     type: object
     additionalProperties: false
@@ -28,8 +30,8 @@ properties:
       shear_modulus:
         type: number
         exclusiveMinimum: 0
-        maximum: 1.0e13
-        default: 2.9e10
+        maximum: 1.0e+13
+        default: 2.9e+10
         description: Shear modulus G in Pa (paper 29 GPa).
       poisson_ratio:
         type: number
@@ -40,7 +42,7 @@ properties:
       density:
         type: number
         exclusiveMinimum: 0
-        maximum: 1.0e5
+        maximum: 1.0e+5
         default: 2500
         description: Grain mass density rho in kg/m^3 (glass 2500).
       restitution:
@@ -74,7 +76,7 @@ properties:
         default: [0.0, .inf]
         description: >
           Coulomb friction coefficients. `.inf` is infinite friction, run with the largest
-          xmu LAMMPS accepts (1e4); both values are recorded.
+          xmu LAMMPS accepts (1e+4); both values are recorded.
       Gamma:
         type: array
         minItems: 1
@@ -121,10 +123,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 0.1
-        default: 2.0e-3
+        default: 5.0e-4
         description: >
           First volumetric strain step (|dlnV|) of the stop-and-relax refinement; halved at
-          every reversal between compression and decompression.
+          every reversal between compression and decompression, grown by 1.5 while the
+          direction is kept.
       relax_steps:
         type: integer
         minimum: 100
@@ -151,7 +154,7 @@ properties:
     description: >
       When a packing counts as jammed: after relaxation at fixed volume the reduced pressure
       p* = p / G lies in [p_min, p_max] and the reduced kinetic energy
-      e* = E_kin / (N V_g G) is below ke_tol.
+      e* = E_kin / (N V_g G) is below ke_tol p*.
     properties:
       p_min:
         type: number
@@ -171,9 +174,11 @@ properties:
       ke_tol:
         type: number
         exclusiveMinimum: 0
-        maximum: 1.0e-3
-        default: 1.0e-14
-        description: Reduced kinetic energy e* below which a relaxation has ended.
+        maximum: 1.0e-2
+        default: 1.0e-6
+        description: >
+          At rest when e* < ke_tol p*, i.e. the kinetic stress is a fraction ~ke_tol of
+          the contact stress.
       max_refinements:
         type: integer
         minimum: 1
@@ -186,14 +191,24 @@ properties:
         maximum: 10000000000
         default: 5000000
         description: MD step budget of one packing; exceeding it fails the state point.
-      rattler_min_contacts:
+      rattler_min_contacts_frictionless:
         type: integer
         minimum: 1
         maximum: 12
         default: 4
         description: >
-          Particles with fewer force-carrying contacts than this are rattlers, removed
+          At mu = 0, particles with fewer force-carrying contacts than this (d + 1 = 4 in
+          3D: normal forces alone need four non-coplanar contacts) are rattlers, removed
           iteratively before Z is counted.
+      rattler_min_contacts_frictional:
+        type: integer
+        minimum: 1
+        maximum: 12
+        default: 2
+        description: >
+          At mu > 0, the same threshold. Two contacts whose forces lie along the chord
+          between the contact points balance force and torque when friction is large
+          enough, so the default is 2.
       force_tol:
         type: number
         minimum: 0
@@ -348,8 +363,105 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: Shannon entropy of Voronoi cluster classes (issue 4).
-    properties: {}
+    description: >
+      Shannon entropy of Voronoi cluster classes (issue 4). Clusters of n particles grown
+      from m seeds in the Voronoi network (seed, then the nearest particles in hop distance,
+      ties by Euclidean distance, then by displacement), classed by nauty certificates;
+      H(n) = -sum p ln p in nats (lambda = 1), s from H(n+1) - H(n) where H(n) stays well
+      below ln m_eff (m_eff: distinct seeds). Rules shannon, shannon_tables, shannon_figure.
+    properties:
+      n_min:
+        type: integer
+        minimum: 1
+        maximum: 39
+        default: 1
+        description: Smallest cluster size n for which H(n) is computed.
+      n_max:
+        type: integer
+        minimum: 2
+        maximum: 40
+        default: 12
+        description: Largest cluster size n (must exceed n_min and not exceed N).
+      m:
+        type: integer
+        minimum: 1
+        maximum: 100000000
+        default: 1000000
+        description: >
+          Clusters (seeds) drawn per n: without replacement when m <= N, with replacement
+          from a seeded generator when m > N. A repeated seed grows the same cluster, so the
+          estimators use each distinct seed once (m_eff <= N; m >= N ln N is a census).
+      min_face_area:
+        type: array
+        minItems: 1
+        maxItems: 8
+        uniqueItems: true
+        items: {type: number, minimum: 0, maximum: 10}
+        default: [0.0, 0.02, 0.1]
+        description: >
+          Face-area thresholds, relative to the mean Voronoi face area: faces below are
+          dropped from the network (near-degenerate Voronoi vertices give tiny, fragile
+          faces). The first entry is the primary one (shannon.csv, shannon_entropy.csv);
+          all entries go to shannon_thresholds.csv to show the dependence on the cut.
+      mark_seed:
+        type: boolean
+        default: false
+        description: Give the seed its own vertex colour, so classes are rooted graphs.
+      bias_correction:
+        type: string
+        enum: [none, miller_madow, grassberger]
+        default: miller_madow
+        description: >
+          Finite-sample correction of H: none (plug-in), miller_madow (+ (K-1)/(2 m_eff)),
+          grassberger (Grassberger 2003, digamma form).
+      window_n_min:
+        type: integer
+        minimum: 1
+        maximum: 39
+        default: 4
+        description: >
+          First n of the window for s (smaller clusters are not yet in the n -> infinity
+          regime). Must lie in [n_min, n_max).
+      ceiling_margin:
+        type: number
+        minimum: 0
+        maximum: 20
+        default: 2.0
+        description: >
+          Window criterion, part 1: n is resolved when the plug-in H(n) <= ln m_eff -
+          ceiling_margin (nats).
+      max_class_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.1
+        description: >
+          Window criterion, part 2: n is resolved when the number of classes is at most
+          this fraction of m_eff. The window is the run of resolved n from window_n_min;
+          with fewer than two sizes, s is NaN and the reason is recorded.
+      s_estimator:
+        type: string
+        enum: [last, fit]
+        default: last
+        description: >
+          s from the window: last = H(n_hi) - H(n_hi - 1) (closest resolved approach to the
+          limit); fit = least-squares slope of H(n) over the window.
+      bootstrap:
+        type: integer
+        minimum: 0
+        maximum: 100000
+        default: 200
+        description: >
+          Bootstrap replicas over the distinct seeds for H_err and s_err (0: no errors).
+          Overlapping clusters are correlated, so these errors are lower bounds.
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 20100
+        description: >
+          Seed of the generators (seed draw and bootstrap), combined with the packing's
+          folder name so packings get independent streams.
 
   meso:
     type: object

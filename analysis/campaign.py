@@ -1,0 +1,160 @@
+"""The campaign contract: config validation, the sweep, state-point names and parameters.
+
+``validate_config`` checks a config against ``workflow/schemas/config.schema.yaml`` (JSON
+schema, draft 2020-12), fills in every default, and raises ``ConfigError`` with one line per
+problem naming the key and the rule it breaks, before any job runs.
+
+The sweep is the cartesian product mu x Gamma x phi_i x seeds at one N. Each state point has
+an id that states its parameters, e.g. ``mu0.5_Gamma1e-05_phii0.4_N400_seed1`` (mu = inf is
+written ``muinf``), used as the folder name of everything made from it.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+#: LAMMPS' largest accepted friction coefficient (pair gran/*: xmu between 0 and 1e4).
+LAMMPS_XMU_MAX = 1.0e4
+
+SCHEMA_PATH = Path(__file__).resolve().parent.parent / "workflow" / "schemas" / "config.schema.yaml"
+
+
+class ConfigError(ValueError):
+    """The campaign config breaks the schema or a cross-key rule."""
+
+
+def load_schema(path=SCHEMA_PATH) -> dict:
+    with open(path) as fh:
+        return yaml.safe_load(fh)
+
+
+def _with_defaults(validator_class):
+    """Extend a jsonschema validator so that it fills ``default`` values in place."""
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for name, sub in properties.items():
+                if "default" in sub and name not in instance:
+                    instance[name] = copy.deepcopy(sub["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
+def _key_path(error) -> str:
+    parts = []
+    for p in error.absolute_path:
+        parts.append(f"[{p}]" if isinstance(p, int) else (("." if parts else "") + str(p)))
+    return "".join(parts) or "<top level>"
+
+
+def validate_config(config: dict, schema: dict | None = None) -> dict:
+    """Validate ``config`` (modified in place: defaults filled) and return it.
+
+    Raises ``ConfigError`` listing every violation as ``key: message (rule: keyword)``.
+    """
+    schema = load_schema() if schema is None else schema
+    validator = _with_defaults(jsonschema.Draft202012Validator)(schema)
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
+    lines = []
+    for err in errors:
+        if err.validator == "additionalProperties":
+            lines.append(f"config key '{_key_path(err)}': {err.message} (rule: unknown key)")
+        else:
+            lines.append(
+                f"config key '{_key_path(err)}': {err.message} (rule: {err.validator}"
+                f"{' ' + repr(err.validator_value) if err.validator != 'type' else ''}"
+                f"{' = ' + repr(err.validator_value) if err.validator == 'type' else ''})"
+            )
+    if not lines:
+        jam = config["jamming"]
+        if jam["p_min"] >= jam["p_max"]:
+            lines.append(
+                f"config key 'jamming.p_min': {jam['p_min']} must be below jamming.p_max "
+                f"= {jam['p_max']} (rule: p_min < p_max)"
+            )
+    if lines:
+        raise ConfigError("invalid campaign config:\n  " + "\n  ".join(lines))
+    return config
+
+
+def _fmt(value: float) -> str:
+    if math.isinf(value):
+        return "inf"
+    return f"{value:g}"
+
+
+def state_point_id(mu: float, Gamma: float, phi_i: float, N: int, seed: int) -> str:
+    """Folder name that states the parameters of a state point."""
+    return f"mu{_fmt(mu)}_Gamma{_fmt(Gamma)}_phii{_fmt(phi_i)}_N{int(N)}_seed{int(seed)}"
+
+
+def state_points(config: dict) -> dict[str, dict[str, Any]]:
+    """All state points of the sweep, ``{id: {mu, Gamma, phi_i, N, seed}}``, in sweep order."""
+    sw = config["sweep"]
+    out = {}
+    for mu, gamma, phi_i, seed in itertools.product(
+        sw["mu"], sw["Gamma"], sw["phi_i"], sw["seeds"]
+    ):
+        sp = {"mu": float(mu), "Gamma": float(gamma), "phi_i": float(phi_i)}
+        sp |= {"N": int(sw["N"]), "seed": int(seed)}
+        out[state_point_id(**sp)] = sp
+    return out
+
+
+def lammps_xmu(mu: float) -> float:
+    """Friction handed to LAMMPS: mu itself, or LAMMPS' cap 1e4 for mu = inf."""
+    if mu < 0 or math.isnan(mu):
+        raise ConfigError(f"sweep.mu: friction must be >= 0, got {mu}")
+    return LAMMPS_XMU_MAX if mu > LAMMPS_XMU_MAX else float(mu)
+
+
+def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
+    """Everything that determines one packing: the ``params:`` of the ``packing`` rule.
+
+    Keys are the index variables of ``lammps_inputs/jam.in`` (plus the analysis settings),
+    so a change to any of them reruns exactly the packings it affects.
+    """
+    mat, proto, jam = config["material"], config["protocol"], config["jamming"]
+    deck = {
+        "N": sp["N"],
+        "phi_i": sp["phi_i"],
+        "seed": sp["seed"],
+        "mu": lammps_xmu(sp["mu"]),
+        "Gamma": sp["Gamma"],
+        "d": mat["diameter"],
+        "G": mat["shear_modulus"],
+        "nu": mat["poisson_ratio"],
+        "rho": mat["density"],
+        "e_rest": mat["restitution"],
+        "dt_t0": proto["timestep"],
+        "skin_d": proto["neighbor_skin"],
+        "strain_step": proto["strain_step"],
+        "relax_steps": proto["relax_steps"],
+        "check_every": proto["check_every"],
+        "checkpoint_every": proto["checkpoint_every"],
+        "p_min": jam["p_min"],
+        "p_max": jam["p_max"],
+        "ke_tol": jam["ke_tol"],
+        "max_refine": jam["max_refinements"],
+        "max_steps": jam["max_steps"],
+    }
+    min_contacts = (
+        jam["rattler_min_contacts_frictionless"]
+        if sp["mu"] == 0
+        else jam["rattler_min_contacts_frictional"]
+    )
+    analysis = {
+        "force_tol": jam["force_tol"],
+        "gap_tol": jam["gap_tol"],
+        "min_contacts": min_contacts,
+    }
+    return {"state_point": dict(sp), "deck": deck, "analysis": analysis}

@@ -1,0 +1,51 @@
+# Make the jammed packings with LAMMPS, then tabulate and plot them.
+
+
+rule packing:
+    """One jammed packing of the sweep: LAMMPS jam.in with the state point's -var values."""
+    input:
+        deck="lammps_inputs/jam.in",
+    output:
+        dump=f"{RESULTS}/packings/{{sp}}/final.dump",
+        contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
+        thermo=f"{RESULTS}/packings/{{sp}}/thermo.csv",
+        summary=f"{RESULTS}/packings/{{sp}}/summary.json",
+    params:
+        physics=lambda wildcards: packing_params(config, SWEEP[wildcards.sp]),
+        work=lambda wildcards: f"{RESULTS}/work/packing/{wildcards.sp}",
+    log:
+        "logs/packing/{sp}.log",
+    wildcard_constraints:
+        sp="mu[^/]+",
+    threads: config["lammps"]["mpi_ranks"] * config["lammps"]["omp_threads"]
+    resources:
+        runtime=config["lammps"]["runtime_minutes"],
+        mem_mb=config["lammps"]["mem_mb"],
+        tasks=config["lammps"]["mpi_ranks"],
+        cpus_per_task=config["lammps"]["omp_threads"],
+    script:
+        "../scripts/packing.py"
+
+
+rule packings_table:
+    """results/tables/packings.csv: one row per packing."""
+    input:
+        expand(f"{RESULTS}/packings/{{sp}}/summary.json", sp=STATE_POINTS),
+    output:
+        f"{RESULTS}/tables/packings.csv",
+    log:
+        "logs/packings_table.log",
+    script:
+        "../scripts/packings_table.py"
+
+
+rule phase_diagram:
+    """results/figures/phase_diagram.png: phi against Z with the RLP and RCP lines."""
+    input:
+        f"{RESULTS}/tables/packings.csv",
+    output:
+        f"{RESULTS}/figures/phase_diagram.png",
+    log:
+        "logs/phase_diagram.log",
+    script:
+        "../scripts/phase_diagram.py"

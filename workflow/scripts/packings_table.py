@@ -1,0 +1,7 @@
+from pathlib import Path
+
+from analysis.steps import redirect_log
+from analysis.steps.packing import packings_table
+
+with redirect_log(snakemake.log[0]):
+    packings_table([Path(f).parent for f in snakemake.input], snakemake.output[0])
