@@ -10,9 +10,6 @@ rule packing:
         contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
         thermo=f"{RESULTS}/packings/{{sp}}/thermo.csv",
         summary=f"{RESULTS}/packings/{{sp}}/summary.json",
-    params:
-        physics=lambda wildcards: packing_params(config, SWEEP[wildcards.sp]),
-        work=lambda wildcards: f"{RESULTS}/work/packing/{wildcards.sp}",
     log:
         "logs/packing/{sp}.log",
     wildcard_constraints:
@@ -23,6 +20,9 @@ rule packing:
         mem_mb=config["lammps"]["mem_mb"],
         tasks=config["lammps"]["mpi_ranks"],
         cpus_per_task=config["lammps"]["omp_threads"],
+    params:
+        physics=lambda wildcards: packing_params(config, SWEEP[wildcards.sp]),
+        work=lambda wildcards: f"{RESULTS}/work/packing/{wildcards.sp}",
     script:
         "../scripts/packing.py"
 
