@@ -1,0 +1,453 @@
+"""Tests of the Shannon entropy of cluster classes (analysis.shannon and its step)."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import shannon as sh
+from analysis.packing import Packing
+from analysis.voronoi import voronoi_network
+
+
+# --------------------------------------------------------------------------- helpers
+def lattice(kind: str, cells: int = 4, a: float = 1.0):
+    basis = {
+        "bcc": [[0, 0, 0], [0.5, 0.5, 0.5]],
+        "fcc": [[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]],
+    }[kind]
+    grid = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    pos = (grid[:, None, :] + np.array(basis)[None]).reshape(-1, 3) * a
+    return pos, np.full(3, cells * a)
+
+
+def random_network(n_points=300, seed=0):
+    rng = np.random.default_rng(seed)
+    box = np.full(3, (n_points / 0.6) ** (1 / 3))
+    pos = rng.random((n_points, 3)) * box
+    packing = Packing(pos, np.full(n_points, 0.3), np.zeros(3), box)
+    pairs, _ = voronoi_network(packing)
+    return pairs, packing.positions, box
+
+
+def brute_canonical(n, edges, root=False):
+    """Smallest sorted edge tuple over all relabellings (fixing vertex 0 when rooted)."""
+    best = None
+    perms = (
+        ((0, *p) for p in itertools.permutations(range(1, n)))
+        if root
+        else itertools.permutations(range(n))
+    )
+    for perm in perms:
+        form = tuple(sorted(tuple(sorted((perm[a], perm[b]))) for a, b in edges))
+        if best is None or form < best:
+            best = form
+    return (n, best)
+
+
+def all_graphs(n):
+    slots = list(itertools.combinations(range(n), 2))
+    for mask in range(1 << len(slots)):
+        yield [slots[k] for k in range(len(slots)) if (mask >> k) & 1]
+
+
+def reference_orders(pairs, positions, box, seeds, n_max):
+    """Per-seed Python BFS + sort by (hop, distance, displacement, index): the rule, plainly."""
+    n_points = len(positions)
+    nbrs = [[] for _ in range(n_points)]
+    for i, j in pairs:
+        nbrs[i].append(j)
+        nbrs[j].append(i)
+    scale = np.mean(
+        [np.linalg.norm(sh._min_image(positions[j] - positions[i], box)) for i, j in pairs]
+    )
+    out = []
+    for s in seeds:
+        hop = {s: 0}
+        frontier = [s]
+        while frontier:
+            nxt = []
+            for v in frontier:
+                for w in nbrs[v]:
+                    if w not in hop:
+                        hop[w] = hop[v] + 1
+                        nxt.append(w)
+            frontier = nxt
+
+        def key(v, s=s, hop=hop):
+            dr = sh._min_image(positions[v] - positions[s], box)
+            q = np.rint(dr / (scale * 1e-9)).astype(np.int64)
+            d = int(np.rint(np.linalg.norm(dr) / (scale * 1e-9)))
+            return (hop[v], d, *q.tolist(), v)
+
+        order = sorted(hop, key=key)[:n_max]
+        out.append(order + [-1] * (n_max - len(order)))
+    return np.array(out)
+
+
+# --------------------------------------------------------------------------- certificates
+def test_certificate_invariant_under_relabelling():
+    rng = np.random.default_rng(1)
+    for n in range(2, 13):
+        edges = [(a, b) for a in range(n) for b in range(a + 1, n) if rng.random() < 0.4]
+        key = sh.canonical_key(n, edges)
+        rooted = sh.canonical_key(n, edges, mark_seed=True)
+        for _ in range(5):
+            perm = rng.permutation(n)
+            relabelled = [(perm[a], perm[b]) for a, b in edges]
+            assert sh.canonical_key(n, relabelled) == key
+            fix0 = np.concatenate([[0], 1 + rng.permutation(n - 1)])
+            relabelled = [(fix0[a], fix0[b]) for a, b in edges]
+            assert sh.canonical_key(n, relabelled, mark_seed=True) == rooted
+
+
+def test_duplicate_and_reversed_edges_are_dropped():
+    assert sh.canonical_key(3, [(0, 1), (1, 0), (1, 2), (1, 2)]) == sh.canonical_key(
+        3, [(0, 1), (1, 2)]
+    )
+
+
+def test_64_labelled_graphs_on_4_vertices_fall_into_11_classes():
+    graphs = list(all_graphs(4))
+    assert len(graphs) == 64
+    keys = [sh.canonical_key(4, g) for g in graphs]
+    assert len(set(keys)) == 11
+    # Same partition as brute force, not only the same count.
+    brute = [brute_canonical(4, g) for g in graphs]
+    assert len({(k, b) for k, b in zip(keys, brute, strict=True)}) == 11
+
+
+def test_rooted_classes_match_brute_force():
+    graphs = list(all_graphs(4))
+    keys = [sh.canonical_key(4, g, mark_seed=True) for g in graphs]
+    brute = [brute_canonical(4, g, root=True) for g in graphs]
+    assert len(set(keys)) == len(set(brute)) == 20  # rooted graphs on 4 vertices
+    assert len({(k, b) for k, b in zip(keys, brute, strict=True)}) == 20
+
+
+def test_keys_of_different_sizes_never_collide():
+    assert sh.canonical_key(3, []) != sh.canonical_key(4, [])
+    assert sh.canonical_key(3, [(0, 1)]) != sh.canonical_key(4, [(0, 1)])
+    assert sh.canonical_key(3, [(0, 1)]) != sh.canonical_key(3, [(0, 1)], mark_seed=True)
+
+
+# --------------------------------------------------------------------------- growth
+def test_growth_matches_reference_implementation():
+    pairs, pos, box = random_network(120, seed=3)
+    seeds = np.arange(0, 120, 7)
+    order = sh.grow_clusters(pairs, pos, box, seeds, 15)
+    np.testing.assert_array_equal(order, reference_orders(pairs, pos, box, seeds, 15))
+    # Clusters are connected: every particle after the seed touches an earlier one.
+    rows = sh.cluster_bitrows(order, pairs, len(pos))
+    assert np.all(rows[:, 1:] > 0)
+
+
+def test_bitrows_and_classes_match_brute_force():
+    pairs, pos, box = random_network(150, seed=4)
+    seeds = np.arange(150)
+    order = sh.grow_clusters(pairs, pos, box, seeds, 6)
+    rows = sh.cluster_bitrows(order, pairs, len(pos))
+    edge_set = {tuple(p) for p in pairs.tolist()}
+    for n in (4, 5, 6):
+        ci, nc, _ = sh.classify_clusters(rows, order >= 0, [n])
+        brute = []
+        for s in range(len(seeds)):
+            members = order[s, :n]
+            edges = [
+                (a, b)
+                for a in range(n)
+                for b in range(a)
+                if tuple(sorted((members[a], members[b]))) in edge_set
+            ]
+            for a, b in edges:
+                assert (rows[s, a] >> b) & 1
+            brute.append(brute_canonical(n, edges))
+        # Same partition of the seeds into classes.
+        assert len(set(brute)) == nc[0]
+        assert len(set(zip(ci[0].tolist(), brute, strict=True))) == nc[0]
+
+
+@pytest.mark.parametrize("kind", ["bcc", "fcc"])
+@pytest.mark.parametrize("mark_seed", [False, True])
+def test_crystal_gives_one_class_and_zero_entropy(kind, mark_seed):
+    pos, box = lattice(kind)
+    perm = np.random.default_rng(5).permutation(len(pos))  # labels must not matter
+    packing = Packing(pos[perm], np.full(len(pos), 0.3), np.zeros(3), box)
+    pairs, area = voronoi_network(packing)
+    degree = np.bincount(pairs.ravel(), minlength=len(pos))
+    assert np.all(degree == {"bcc": 14, "fcc": 12}[kind])
+    res = sh.shannon_entropy(
+        pairs, packing.positions, box, range(1, 11), np.arange(len(pos)), mark_seed=mark_seed
+    )
+    np.testing.assert_array_equal(res.classes, 1)
+    np.testing.assert_allclose(res.H, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(res.m_eff, len(pos))
+
+
+def test_index_tie_breaking_alone_would_split_a_crystal():
+    # Guard for the test above: with geometric ties ignored (huge tie_tol) the row index
+    # decides, and a relabelled FCC crystal then shows many classes.
+    pos, box = lattice("fcc")
+    perm = np.random.default_rng(5).permutation(len(pos))
+    packing = Packing(pos[perm], np.full(len(pos), 0.3), np.zeros(3), box)
+    pairs, _ = voronoi_network(packing)
+    order = sh.grow_clusters(pairs, packing.positions, box, np.arange(len(pos)), 8, tie_tol=1e6)
+    rows = sh.cluster_bitrows(order, pairs, len(pos))
+    _, nc, _ = sh.classify_clusters(rows, order >= 0, [8])
+    assert nc[0] > 1
+
+
+def test_exact_class_distribution_of_components():
+    # k1 paths P3 and k2 triangles K3 (disjoint, far apart): clusters of 3 are whole
+    # components, so p = (k1, k2) / (k1 + k2) exactly; clusters of 2 are always an edge.
+    k1, k2 = 5, 3
+    pairs, pos = [], []
+    for c in range(k1 + k2):
+        base = 3 * c
+        pos += [[10.0 * c, 0, 0], [10.0 * c + 1, 0, 0], [10.0 * c + 0.5, 0.8, 0]]
+        pairs += [(base, base + 1), (base + 1, base + 2)] + ([(base, base + 2)] if c >= k1 else [])
+    pos, pairs = np.array(pos), np.array(pairs)
+    box = np.array([10.0 * (k1 + k2), 50.0, 50.0])
+    seeds = np.arange(len(pos))
+    res = sh.shannon_entropy(pairs, pos, box, [1, 2, 3, 4], seeds, bias_correction="none")
+    p = np.array([k1, k2]) / (k1 + k2)
+    np.testing.assert_array_equal(res.classes, [1, 1, 2, 0])
+    np.testing.assert_allclose(res.H[:3], [0.0, 0.0, -(p * np.log(p)).sum()], atol=1e-12)
+    assert res.m_eff[3] == 0 and math.isnan(res.H[3])  # no cluster of 4 exists
+    # Rooted: P3 seen from its centre (k1 seeds), from an end (2 k1), K3 (3 k2).
+    rooted = sh.shannon_entropy(pairs, pos, box, [3], seeds, mark_seed=True, bias_correction="none")
+    q = np.array([k1, 2 * k1, 3 * k2]) / (3 * (k1 + k2))
+    assert rooted.classes[0] == 3
+    assert rooted.H[0] == pytest.approx(-(q * np.log(q)).sum(), abs=1e-12)
+
+
+def test_entropy_invariant_under_particle_relabelling():
+    pairs, pos, box = random_network(200, seed=6)
+    res = sh.shannon_entropy(pairs, pos, box, range(1, 9), np.arange(200))
+    perm = np.random.default_rng(7).permutation(200)
+    inv = np.argsort(perm)  # new row k holds old particle perm[k]
+    res2 = sh.shannon_entropy(inv[pairs], pos[perm], box, range(1, 9), np.arange(200))
+    np.testing.assert_array_equal(res.classes, res2.classes)
+    np.testing.assert_allclose(res.H, res2.H, rtol=1e-12)
+    assert res.classes[-1] > 10  # a disordered network: many classes at n = 8
+
+
+# --------------------------------------------------------------------------- sampling
+def test_draw_seeds_with_and_without_replacement():
+    seeds, w = sh.draw_seeds(100, 40, np.random.default_rng(0))
+    assert len(np.unique(seeds)) == 40 and np.all(w == 1)
+    seeds, w = sh.draw_seeds(100, 5000, np.random.default_rng(0))
+    assert w.sum() == 5000 and len(seeds) <= 100 and len(np.unique(seeds)) == len(seeds)
+    again = sh.draw_seeds(100, 5000, np.random.default_rng(0))
+    np.testing.assert_array_equal(seeds, again[0])
+
+
+def test_repeated_seeds_add_no_information():
+    pairs, pos, box = random_network(150, seed=8)
+    seeds, w = sh.draw_seeds(150, 100_000, np.random.default_rng(1))
+    assert len(seeds) == 150  # m >> N ln N: a census
+    census = sh.shannon_entropy(pairs, pos, box, range(1, 8), np.arange(150))
+    res = sh.shannon_entropy(pairs, pos, box, range(1, 8), seeds, w)
+    np.testing.assert_allclose(res.H, census.H)
+    assert res.m == 100_000 and np.all(res.m_eff == 150)
+    # The paper's f_i / m plug-in differs from the census only by multinomial noise.
+    np.testing.assert_allclose(res.H_plugin_m, census.H_plugin, atol=0.05)
+
+
+# --------------------------------------------------------------------------- estimators
+def test_estimator_formulas():
+    counts = np.array([5, 5, 5, 5])
+    assert sh.entropy_plugin(counts) == pytest.approx(np.log(4))
+    assert sh.entropy_miller_madow(counts) == pytest.approx(np.log(4) + 3 / 40)
+    assert sh.entropy_plugin([7, 0, 0]) == 0.0
+    # Grassberger: H = ln M - G(M) for one class, G_1 = -gamma - ln 2, G_2 = 2 - gamma - ln 2
+    # (Grassberger 2003), and G_n -> ln n for large n (correction O(1/M) per class).
+    gamma = 0.5772156649015329
+    assert sh.entropy_grassberger([1]) == pytest.approx(gamma + np.log(2))
+    assert sh.entropy_grassberger([2]) == pytest.approx(2 * np.log(2) + gamma - 2)
+    big = np.array([4000, 3001, 2000, 1001])
+    assert abs(sh.entropy_grassberger(big) - sh.entropy_plugin(big)) < 1e-3
+    with pytest.raises(ValueError, match="bias correction"):
+        sh.entropy(counts, "jackknife")
+
+
+@pytest.mark.parametrize("method", ["miller_madow", "grassberger"])
+def test_bias_correction_moves_estimate_toward_exact(method):
+    rng = np.random.default_rng(11)
+    p = 1.0 / np.arange(1, 201) ** 1.1
+    p /= p.sum()
+    exact = -(p * np.log(p)).sum()
+    plug, corr = [], []
+    for _ in range(300):
+        counts = rng.multinomial(400, p)
+        plug.append(sh.entropy_plugin(counts))
+        corr.append(sh.entropy(counts, method))
+    bias_plug = np.mean(plug) - exact
+    bias_corr = np.mean(corr) - exact
+    assert bias_plug < 0
+    assert abs(bias_corr) < 0.5 * abs(bias_plug)
+
+
+def test_bias_correction_on_sampled_clusters():
+    # Subsample seeds of a network whose census is known; the corrected mean is closer.
+    pairs, pos, box = random_network(400, seed=12)
+    n = 6
+    census = sh.shannon_entropy(pairs, pos, box, [n], np.arange(400), bias_correction="none")
+    exact = census.H[0]
+    rng = np.random.default_rng(13)
+    plug, mm = [], []
+    for _ in range(60):
+        # m << N: the census is the population; draw with replacement (independent samples).
+        seeds, w = np.unique(rng.integers(0, 400, 60), return_counts=True)
+        r = sh.cluster_census(pairs, pos, box, [n], seeds, w)
+        counts = r.counts(0, weighted=True)
+        plug.append(sh.entropy_plugin(counts))
+        mm.append(sh.entropy_miller_madow(counts))
+    assert abs(np.mean(mm) - exact) < abs(np.mean(plug) - exact)
+
+
+def test_window_and_entropy_density():
+    n = np.arange(1, 11)
+    H = 1.1 * n - 2.0
+    classes = np.full(10, 5)
+    lo, hi, reason = sh.entropy_window(n, H, classes, 1000, 4, 2.0, 0.1)
+    # ln 1000 - 2 = 4.91: H(6) = 4.6 passes, H(7) = 5.7 fails.
+    assert (lo, hi, reason) == (4, 6, "")
+    assert sh.entropy_density(n, H, lo, hi, "last") == pytest.approx(1.1)
+    assert sh.entropy_density(n, H, lo, hi, "fit") == pytest.approx(1.1)
+    reps = np.stack([H, 2 * H], axis=1)
+    np.testing.assert_allclose(sh.entropy_density(n, reps, lo, hi, "last"), [1.1, 2.2])
+    # Class-fraction criterion cuts the window too.
+    lo2, hi2, _ = sh.entropy_window(n, H, np.arange(10) * 20, 1000, 4, 2.0, 0.1)
+    assert (lo2, hi2) == (4, 6)
+    lo3, hi3, _ = sh.entropy_window(n, H, np.arange(1, 11) * 20, 1000, 4, 2.0, 0.1)
+    assert (lo3, hi3) == (4, 5)
+    # No window: NaN and a reason.
+    lo, hi, reason = sh.entropy_window(n, H, classes, 50, 4, 2.0, 0.1)
+    assert lo is None and "fails" in reason
+    assert math.isnan(sh.entropy_density(n, H, lo, hi))
+    lo, hi, reason = sh.entropy_window(n, H, classes, np.exp(3.0 + 2.0), 4, 2.0, 0.1)
+    assert lo is None and "need two sizes" in reason
+
+
+def test_bootstrap_errors_and_window_on_random_network():
+    pairs, pos, box = random_network(300, seed=9)
+    res = sh.shannon_entropy(
+        pairs,
+        pos,
+        box,
+        range(1, 10),
+        np.arange(300),
+        n_boot=50,
+        rng=np.random.default_rng(2),
+        window_start=3,
+        ceiling_margin=1.5,
+        max_class_fraction=0.2,
+    )
+    assert res.H_err[0] == 0 and np.all(res.H_err[2:] > 0)
+    assert res.n_lo == 3 and res.n_hi >= 4
+    assert np.isfinite(res.s) and res.s > 0 and res.s_err > 0
+    assert np.all(res.H_plugin <= res.ceiling + 1e-12)
+
+
+def test_bad_input_is_rejected():
+    with pytest.raises(ValueError, match="self-loops"):
+        sh.grow_clusters(np.array([[1, 1]]), np.zeros((3, 3)), np.ones(3), [0], 2)
+    with pytest.raises(ValueError, match="pair indices"):
+        sh.grow_clusters(np.array([[0, 5]]), np.zeros((3, 3)), np.ones(3), [0], 2)
+    with pytest.raises(ValueError, match="distinct"):
+        sh.cluster_census(np.array([[0, 1]]), np.eye(3), np.ones(3) * 5, [2], [0, 0])
+
+
+# --------------------------------------------------------------------------- step
+def write_packing(folder, positions, box, mu=0.0, radius=0.45):
+    folder.mkdir(parents=True)
+    n = len(positions)
+    lines = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(n), "ITEM: BOX BOUNDS pp pp pp"]
+    lines += [f"0 {L}" for L in box]
+    lines.append("ITEM: ATOMS id x y z radius ix iy iz")
+    lines += [f"{k + 1} {x} {y} {z} {radius} 0 0 0" for k, (x, y, z) in enumerate(positions)]
+    (folder / "final.dump").write_text("\n".join(lines) + "\n")
+    contacts = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ENTRIES", "0", "ITEM: BOX BOUNDS pp pp pp"]
+    contacts += [f"0 {L}" for L in box] + ["ITEM: ENTRIES id1 id2 fn ft"]
+    (folder / "contacts.dump").write_text("\n".join(contacts) + "\n")
+    summary = dict(mu=mu, Gamma=1e-3, phi_i=0.4, N=n, seed=1, phi=0.6, Z=6.0)
+    (folder / "summary.json").write_text(json.dumps(summary))
+
+
+def test_shannon_steps_end_to_end(tmp_path):
+    from analysis.steps.shannon import shannon, shannon_figure, shannon_tables
+
+    rng = np.random.default_rng(21)
+    pos, box = lattice("fcc", cells=5)
+    h_paths, e_paths = [], []
+    for k, mu in enumerate([0.0, 0.5]):
+        folder = tmp_path / "packings" / f"mu{mu}"
+        write_packing(folder, pos + 0.05 * rng.standard_normal(pos.shape), box, mu=mu)
+        h_paths.append(tmp_path / "shannon" / f"mu{mu}" / "H.csv")
+        e_paths.append(tmp_path / "shannon" / f"mu{mu}" / "entropy.csv")
+        shannon(
+            folder,
+            h_paths[k],
+            e_paths[k],
+            n_max=8,
+            m=5000,
+            min_face_area=[0.0, 0.1],
+            bootstrap=10,
+            window_n_min=3,
+            ceiling_margin=1.0,
+            max_class_fraction=0.3,
+        )
+    out = tmp_path / "tables"
+    shannon_tables(
+        h_paths,
+        e_paths,
+        out / "shannon.csv",
+        out / "shannon_entropy.csv",
+        out / "shannon_thresholds.csv",
+    )
+    H = pd.read_csv(out / "shannon.csv")
+    E = pd.read_csv(out / "shannon_entropy.csv")
+    T = pd.read_csv(out / "shannon_thresholds.csv")
+    for col in ["mu", "Gamma", "phi_i", "N", "seed", "n", "m", "classes", "H", "H_err"]:
+        assert col in H.columns
+    for col in ["mu", "Gamma", "phi_i", "N", "seed", "phi", "Z", "s", "s_err", "n_window"]:
+        assert col in E.columns
+    assert len(H) == 2 * 8 and len(E) == 2 and len(T) == 4
+    assert set(H["m_eff"]) == {len(pos)} and set(H["m"]) == {5000}
+    assert np.all(H["H"] <= H["ln_m_eff"] + 0.1)
+    # Step outputs are deterministic.
+    again = tmp_path / "again.csv"
+    shannon(
+        tmp_path / "packings" / "mu0.0",
+        again,
+        tmp_path / "again_e.csv",
+        n_max=8,
+        m=5000,
+        min_face_area=[0.0, 0.1],
+        bootstrap=10,
+        window_n_min=3,
+        ceiling_margin=1.0,
+        max_class_fraction=0.3,
+    )
+    pd.testing.assert_frame_equal(pd.read_csv(again), pd.read_csv(h_paths[0]))
+    shannon_figure(out / "shannon.csv", out / "shannon_entropy.csv", tmp_path / "fig.png")
+    assert (tmp_path / "fig.png").stat().st_size > 1000
+
+
+def test_step_rejects_bad_parameters(tmp_path):
+    from analysis.steps.shannon import check_params
+
+    with pytest.raises(ValueError, match="shannon.n_max"):
+        check_params({"n_min": 5, "n_max": 5})
+    with pytest.raises(ValueError, match="shannon.bias_correction"):
+        check_params({"bias_correction": "magic"})
+    with pytest.raises(ValueError, match="shannon.min_face_area"):
+        check_params({"min_face_area": [-1.0]})
+    with pytest.raises(ValueError, match="unknown"):
+        check_params({"m_max": 3})

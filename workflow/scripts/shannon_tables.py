@@ -1,0 +1,14 @@
+"""Rule `shannon_tables`: shannon.csv, shannon_entropy.csv, shannon_thresholds.csv."""
+
+from analysis.steps import redirect_log
+from analysis.steps.shannon import shannon_tables
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with redirect_log(sm.log[0]):
+    shannon_tables(
+        list(sm.input.H),
+        list(sm.input.entropy),
+        sm.output.shannon,
+        sm.output.shannon_entropy,
+        sm.output.shannon_thresholds,
+    )
