@@ -60,7 +60,19 @@ equation_of_state:
   n_boot: 200              # bootstrap replicas for X_err, s_err
   seed: 1
 
-shannon: {}
+shannon:
+  n_min: 1                  # smallest cluster size n
+  n_max: 12                 # largest cluster size n
+  m: 1000000                # clusters per n (seeds; with replacement when m > N, m_eff <= N)
+  min_face_area: [0.0, 0.02, 0.1]  # face-area cuts / mean face area; first is primary
+  mark_seed: false          # seed in its own vertex colour (rooted classes)
+  bias_correction: miller_madow  # none | miller_madow | grassberger
+  window_n_min: 4           # first n of the window for s
+  ceiling_margin: 2.0       # resolved: H_plugin(n) <= ln m_eff - margin [nats]
+  max_class_fraction: 0.1   # resolved: classes(n) <= fraction * m_eff
+  s_estimator: last         # last: H(n_hi) - H(n_hi - 1) | fit: slope over the window
+  bootstrap: 200            # replicas over distinct seeds for H_err, s_err
+  seed: 20100               # generator seed (combined with the packing folder name)
 
 meso:
   Z: [4.0, 4.5, 5.0, 5.5, 6.0]  # mechanical coordinations, one theory curve each (6: one state)

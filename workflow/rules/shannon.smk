@@ -1,6 +1,7 @@
 # Shannon entropy of Voronoi cluster classes (issue 4): H(n) per packing, the entropy
 # density s = H(n+1) - H(n) over the window where H(n) stays well below ln m_eff, and the
-# mu = 0 value that equation_of_state takes as s(phi_RCP). Uses STATE_POINTS (common.smk).
+# mu = 0 value that equation_of_state takes as s(phi_RCP). Uses STATE_POINTS and packing_dir
+# (common.smk).
 
 SHANNON_RESULTS = config["results_dir"]
 SHANNON_CONFIG = config["shannon"]
@@ -8,9 +9,9 @@ SHANNON_CONFIG = config["shannon"]
 
 rule shannon:
     input:
-        final=f"{SHANNON_RESULTS}/packings/{{sp}}/final.dump",
-        contacts=f"{SHANNON_RESULTS}/packings/{{sp}}/contacts.dump",
-        summary=f"{SHANNON_RESULTS}/packings/{{sp}}/summary.json",
+        final=f"{packing_dir('{sp}')}/final.dump",
+        contacts=f"{packing_dir('{sp}')}/contacts.dump",
+        summary=f"{packing_dir('{sp}')}/summary.json",
     output:
         H=f"{SHANNON_RESULTS}/shannon/{{sp}}/H.csv",
         entropy=f"{SHANNON_RESULTS}/shannon/{{sp}}/entropy.csv",
