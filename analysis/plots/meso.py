@@ -30,36 +30,43 @@ def _curves(meso_df: pd.DataFrame):
         yield float(Z), grp.sort_values("X"), cmap(np.clip((float(Z) - 4.0) / 2.2, 0.0, 1.0))
 
 
-def plot_meso_entropy(ax, meso_df: pd.DataFrame, s_rcp: float = 1.1, **line_kw):
+def plot_meso_entropy(ax, meso_df: pd.DataFrame, s_rcp: float = 1.1, legend=True, **line_kw):
     """Fig. 1e: s_meso/lambda + s(phi_RCP) against phi, one curve per Z.
 
     A Z whose phi does not move (Z = 6, the single frictionless state) is drawn as a marker.
-    ``line_kw`` go to ``ax.plot`` (e.g. ``ls="--"`` to overlay the theory on simulations).
+    ``line_kw`` go to ``ax.plot`` (e.g. ``ls=":"`` to overlay the theory on simulations);
+    ``legend=False`` leaves the curves unlabelled and the axis labels and legend untouched.
     """
     _check(meso_df)
     for Z, grp, colour in _curves(meso_df):
         phi = grp["phi"].to_numpy(float)
         s = grp["s_meso"].to_numpy(float) + s_rcp
-        label = f"theory Z = {Z:g}"
+        label = f"theory Z = {Z:g}" if legend else "_nolegend_"
         if np.ptp(phi) < 1e-9:
             ax.plot(phi[:1], s[:1], "o", color=colour, label=label, ms=5)
         else:
             ax.plot(phi, s, color=colour, label=label, **line_kw)
-    ax.axvline(PHI_RCP_THEORY, color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel(r"$\phi$")
-    ax.set_ylabel(rf"$s_{{\rm meso}}/\lambda + {s_rcp:.3g}$")
-    ax.legend(fontsize="x-small", frameon=False)
+    if legend:
+        ax.axvline(PHI_RCP_THEORY, color="0.6", lw=0.8, ls=":")
+        ax.set_xlabel(r"$\phi$")
+        ax.set_ylabel(rf"$s_{{\rm meso}}/\lambda + {s_rcp:.3g}$")
+        ax.legend(fontsize="x-small", frameon=False)
     return ax
 
 
-def plot_meso_eos(ax, meso_df: pd.DataFrame, **line_kw):
-    """Fig. 1f: phi against X (log axis, X in V_g/lambda), one curve per Z."""
+def plot_meso_eos(ax, meso_df: pd.DataFrame, legend=True, **line_kw):
+    """Fig. 1f: phi against X (log axis, X in V_g/lambda), one curve per Z.
+
+    ``line_kw`` and ``legend`` as in ``plot_meso_entropy``.
+    """
     _check(meso_df)
     for Z, grp, colour in _curves(meso_df):
-        ax.plot(grp["X"], grp["phi"], color=colour, label=f"theory Z = {Z:g}", **line_kw)
+        label = f"theory Z = {Z:g}" if legend else "_nolegend_"
+        ax.plot(grp["X"], grp["phi"], color=colour, label=label, **line_kw)
     ax.set_xscale("log")
-    ax.axhline(PHI_RCP_THEORY, color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel(r"$X\;[V_g/\lambda]$")
-    ax.set_ylabel(r"$\phi$")
-    ax.legend(fontsize="x-small", frameon=False)
+    if legend:
+        ax.axhline(PHI_RCP_THEORY, color="0.6", lw=0.8, ls=":")
+        ax.set_xlabel(r"$X\;[V_g/\lambda]$")
+        ax.set_ylabel(r"$\phi$")
+        ax.legend(fontsize="x-small", frameon=False)
     return ax

@@ -1,0 +1,69 @@
+# Mesoscopic Z-ensemble theory (Eq. 5): phi(X) and s_meso(X) per Z; figures 1e, 1f.
+#
+# fig1e adds s(phi_RCP) to s_meso with the same switch as the equation_of_state stage:
+# equation_of_state.s_rcp_source "shannon" (mean Shannon s over mu = 0 packings, the
+# Shannon table is then an input) or "value" (equation_of_state.s_rcp).
+
+MESO_RESULTS = config.get("results_dir", "results")
+MESO_CONFIG = config["meso"]
+MESO_EOS_CONFIG = config.get("equation_of_state", {})
+MESO_S_RCP_SOURCE = MESO_EOS_CONFIG.get("s_rcp_source", "shannon")
+FIG1E_INPUT = {"table": f"{MESO_RESULTS}/tables/meso.csv"}
+if MESO_S_RCP_SOURCE == "shannon":
+    FIG1E_INPUT["shannon"] = f"{MESO_RESULTS}/tables/shannon_entropy.csv"
+
+
+rule meso:
+    output:
+        table=report(
+            f"{MESO_RESULTS}/tables/meso.csv",
+            caption="../report/meso.rst",
+            category="Tables",
+            subcategory="Theory",
+        ),
+    log:
+        f"{MESO_RESULTS}/logs/meso.log",
+    params:
+        Z=MESO_CONFIG["Z"],
+        h_z=MESO_CONFIG["h_z"],
+        X_min=MESO_CONFIG["X_min"],
+        X_max=MESO_CONFIG["X_max"],
+        n_X=MESO_CONFIG["n_X"],
+        normalisation=MESO_CONFIG["normalisation"],
+    script:
+        "../scripts/meso.py"
+
+
+rule fig1e:
+    input:
+        unpack(lambda wildcards: FIG1E_INPUT),
+    output:
+        figure=report(
+            f"{MESO_RESULTS}/figures/fig1e.png",
+            caption="../report/fig1e.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
+    log:
+        f"{MESO_RESULTS}/logs/fig1e.log",
+    params:
+        s_rcp_source=MESO_S_RCP_SOURCE,
+        s_rcp=MESO_EOS_CONFIG.get("s_rcp", 1.1),
+    script:
+        "../scripts/fig1e.py"
+
+
+rule fig1f:
+    input:
+        table=rules.meso.output.table,
+    output:
+        figure=report(
+            f"{MESO_RESULTS}/figures/fig1f.png",
+            caption="../report/fig1f.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
+    log:
+        f"{MESO_RESULTS}/logs/fig1f.log",
+    script:
+        "../scripts/fig1f.py"

@@ -1,0 +1,14 @@
+"""Rule `paper_comparison`: our numbers beside the paper's, one row per quantity."""
+
+from analysis.steps import redirect_log
+from analysis.steps.report import paper_comparison
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with redirect_log(sm.log[0]):
+    paper_comparison(
+        sm.output.table,
+        packings=sm.input.packings,
+        equation_of_state=sm.input.equation_of_state,
+        shannon=sm.input.shannon,
+        meso=sm.input.meso,
+    )
