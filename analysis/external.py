@@ -1,0 +1,331 @@
+"""Readers for packings made elsewhere, and the writer of a packing folder (I/O layer).
+
+"Bring your own packing": a packing from another generator or from tomography is read from
+one of the formats below into a ``Packing`` and written as a packing folder with the layout
+of the LAMMPS packings, so every downstream stage runs on it unchanged.
+
+Formats (``format`` key of a ``external_packings`` config entry)
+----------------------------------------------------------------
+All lengths in one unit (metres recommended; every downstream quantity is in units of d or
+V_g, so the unit drops out). The box is orthorhombic and periodic in x, y, z.
+
+``csv``
+    Comment lines ``# box_lo: xlo ylo zlo`` and ``# box_hi: xhi yhi zhi`` (required), then a
+    header row and one row per particle with columns ``x,y,z,radius`` (any order; an ``id``
+    column is optional, else ids are 1..N; ``diameter`` may replace ``radius``)::
+
+        # box_lo: 0 0 0
+        # box_hi: 1e-3 1e-3 1e-3
+        id,x,y,z,radius
+        1,1.2e-4,3.3e-4,5.0e-5,5e-5
+
+``xyz``
+    Extended XYZ: line 1 the particle count N, line 2 with
+    ``Lattice="Lx 0 0 0 Ly 0 0 0 Lz"`` (orthorhombic) and optionally ``Origin="x0 y0 z0"``
+    (default 0 0 0), then N lines ``name x y z radius``.
+
+``lammps-data``
+    A LAMMPS data file with ``atom_style sphere``: the ``xlo xhi`` / ``ylo yhi`` /
+    ``zlo zhi`` header lines and an ``Atoms`` section with rows
+    ``id type diameter density x y z [ix iy iz]``. Tilted (triclinic) boxes are refused.
+
+``lammps-dump``
+    A LAMMPS text ``dump custom`` (last frame used) with ``id``, positions as ``x y z``
+    (wrapped), ``xu yu zu`` (unwrapped: wrapped here) or ``xs ys zs`` (scaled), and
+    ``radius`` or ``diameter``.
+
+Checks (``ExternalPackingError`` naming the file): missing columns or box, wrong particle
+counts, non-finite values, non-positive radii, duplicate ids, particles outside the box
+(beyond 1e-9 L; unwrapped dumps excepted), and pairs overlapping by more than
+``overlap_tol`` mean diameters.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from analysis.io import DumpFormatError, read_lammps_dump
+from analysis.packing import Packing, geometric_contacts
+
+__all__ = [
+    "FORMATS",
+    "ExternalPackingError",
+    "read_external",
+    "check_packing",
+    "write_packing_dump",
+    "write_contacts_dump",
+]
+
+FORMATS = ("csv", "xyz", "lammps-data", "lammps-dump")
+#: Positions may lie this fraction of the box length outside [lo, hi] (rounding).
+OUTSIDE_TOL = 1e-9
+
+
+class ExternalPackingError(ValueError):
+    """An external packing file is malformed or physically inconsistent."""
+
+
+def _fail(path, msg):
+    raise ExternalPackingError(f"{path}: {msg}")
+
+
+def _radii(path, df: pd.DataFrame) -> np.ndarray:
+    if "radius" in df.columns:
+        return df["radius"].to_numpy(dtype=float)
+    if "diameter" in df.columns:
+        return 0.5 * df["diameter"].to_numpy(dtype=float)
+    _fail(path, f"missing column 'radius' (or 'diameter'); columns are {list(df.columns)}")
+
+
+def _require(path, df: pd.DataFrame, cols) -> None:
+    missing = [c for c in cols if c not in df.columns]
+    if missing:
+        _fail(path, f"missing column(s) {missing}; columns are {list(df.columns)}")
+
+
+def _floats(path, text: str, n: int, what: str) -> np.ndarray:
+    try:
+        vals = np.array([float(v) for v in text.split()])
+    except ValueError:
+        _fail(path, f"{what}: cannot read numbers from {text!r}")
+    if len(vals) != n:
+        _fail(path, f"{what}: expected {n} numbers, got {len(vals)} in {text!r}")
+    return vals
+
+
+def read_csv_packing(path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(positions, radii, box_lo, box_length, ids) from the csv format."""
+    path = Path(path)
+    meta = {}
+    with open(path) as fh:
+        for line in fh:
+            if not line.startswith("#"):
+                break
+            m = re.match(r"#\s*(\w+)\s*[:=]\s*(.*)", line)
+            if m:
+                meta[m.group(1)] = m.group(2)
+    for key in ("box_lo", "box_hi"):
+        if key not in meta:
+            _fail(path, f"missing header line '# {key}: x y z'")
+    lo = _floats(path, meta["box_lo"], 3, "box_lo")
+    hi = _floats(path, meta["box_hi"], 3, "box_hi")
+    df = pd.read_csv(path, comment="#", skipinitialspace=True)
+    df.columns = [c.strip() for c in df.columns]
+    _require(path, df, ["x", "y", "z"])
+    ids = df["id"].to_numpy() if "id" in df.columns else np.arange(1, len(df) + 1)
+    return df[["x", "y", "z"]].to_numpy(dtype=float), _radii(path, df), lo, hi - lo, ids
+
+
+def read_xyz_packing(path):
+    """(positions, radii, box_lo, box_length, ids) from the extended-XYZ format."""
+    path = Path(path)
+    lines = Path(path).read_text().splitlines()
+    if len(lines) < 2:
+        _fail(path, "too short for an XYZ file (count line and comment line needed)")
+    try:
+        n = int(lines[0].split()[0])
+    except (ValueError, IndexError):
+        _fail(path, f"line 1 must be the particle count, got {lines[0]!r}")
+    m = re.search(r'Lattice\s*=\s*"([^"]*)"', lines[1])
+    if not m:
+        _fail(path, 'line 2 needs Lattice="Lx 0 0 0 Ly 0 0 0 Lz"')
+    cell = _floats(path, m.group(1), 9, "Lattice").reshape(3, 3)
+    if np.any(np.abs(cell - np.diag(np.diag(cell))) > 0):
+        _fail(path, "Lattice is not orthorhombic (off-diagonal entries); not supported")
+    m = re.search(r'Origin\s*=\s*"([^"]*)"', lines[1])
+    lo = _floats(path, m.group(1), 3, "Origin") if m else np.zeros(3)
+    body = [ln for ln in lines[2:] if ln.strip()]
+    if len(body) != n:
+        _fail(path, f"line 1 announces {n} particles, found {len(body)} particle lines")
+    rows = [ln.split() for ln in body]
+    bad = [k for k, r in enumerate(rows) if len(r) < 5]
+    if bad:
+        _fail(path, f"particle line {bad[0] + 3} needs 'name x y z radius'")
+    try:
+        data = np.array([r[1:5] for r in rows], dtype=float)
+    except ValueError as err:
+        _fail(path, f"non-numeric position or radius ({err})")
+    return data[:, :3], data[:, 3], lo, np.diag(cell).copy(), np.arange(1, n + 1)
+
+
+def read_lammps_data_packing(path):
+    """(positions, radii, box_lo, box_length, ids) from a LAMMPS data file (atom_style sphere)."""
+    path = Path(path)
+    lines = path.read_text().splitlines()
+    lo, hi = np.full(3, np.nan), np.full(3, np.nan)
+    n_atoms = None
+    atoms_at = None
+    for k, line in enumerate(lines):
+        s = line.split("#")[0].strip()
+        parts = s.split()
+        if len(parts) == 2 and parts[1] == "atoms":
+            n_atoms = int(parts[0])
+        for a, ax in enumerate("xyz"):
+            if len(parts) == 4 and parts[2:] == [f"{ax}lo", f"{ax}hi"]:
+                lo[a], hi[a] = float(parts[0]), float(parts[1])
+        if len(parts) >= 3 and parts[-3:] == ["xy", "xz", "yz"]:
+            if any(float(v) != 0 for v in parts[:3]):
+                _fail(path, "triclinic box (xy xz yz tilt) is not supported")
+        if parts[:1] == ["Atoms"]:
+            atoms_at = k
+            style = line.split("#")[1].strip() if "#" in line else "sphere"
+            if style != "sphere":
+                _fail(path, f"Atoms section style '{style}': need atom_style sphere")
+            break
+    if n_atoms is None:
+        _fail(path, "no 'N atoms' header line")
+    if np.isnan(lo).any():
+        _fail(path, "missing 'xlo xhi', 'ylo yhi' or 'zlo zhi' header line")
+    if atoms_at is None:
+        _fail(path, "no 'Atoms' section")
+    rows = []
+    for line in lines[atoms_at + 1 :]:
+        s = line.split("#")[0].strip()
+        if not s:
+            if rows:
+                break
+            continue
+        if s[0].isalpha():
+            break
+        rows.append(s.split())
+    if len(rows) != n_atoms:
+        _fail(path, f"header announces {n_atoms} atoms, Atoms section has {len(rows)} rows")
+    if any(len(r) < 7 for r in rows):
+        _fail(path, "Atoms rows need 'id type diameter density x y z' (atom_style sphere)")
+    data = np.array([r[:7] for r in rows], dtype=float)
+    return data[:, 4:7], 0.5 * data[:, 2], lo, hi - lo, data[:, 0].astype(np.int64)
+
+
+def read_lammps_dump_packing(path):
+    """(positions, radii, box_lo, box_length, ids) from a LAMMPS ``dump custom`` file."""
+    path = Path(path)
+    try:
+        header, df = read_lammps_dump(path)
+    except DumpFormatError as err:
+        raise ExternalPackingError(str(err)) from err
+    if "box_lo" not in header:
+        _fail(path, "no 'ITEM: BOX BOUNDS' section")
+    lo, length = header["box_lo"], header["box_length"]
+    _require(path, df, ["id"])
+    if all(c in df.columns for c in ("x", "y", "z")):
+        pos = df[["x", "y", "z"]].to_numpy(dtype=float)
+    elif all(c in df.columns for c in ("xu", "yu", "zu")):
+        pos = lo + np.mod(df[["xu", "yu", "zu"]].to_numpy(dtype=float) - lo, length)
+    elif all(c in df.columns for c in ("xs", "ys", "zs")):
+        pos = lo + df[["xs", "ys", "zs"]].to_numpy(dtype=float) * length
+    else:
+        _fail(path, f"missing position columns (x y z, xu yu zu or xs ys zs): {list(df.columns)}")
+    return pos, _radii(path, df), lo, length, df["id"].to_numpy().astype(np.int64)
+
+
+READERS = {
+    "csv": read_csv_packing,
+    "xyz": read_xyz_packing,
+    "lammps-data": read_lammps_data_packing,
+    "lammps-dump": read_lammps_dump_packing,
+}
+
+
+def read_external(path, fmt: str, overlap_tol: float = 0.05) -> Packing:
+    """Read ``path`` in format ``fmt`` (one of ``FORMATS``) into a checked ``Packing``.
+
+    Rows are sorted by id; the packing carries no contacts (they come from geometry).
+    """
+    path = Path(path)
+    if fmt not in READERS:
+        raise ExternalPackingError(f"{path}: unknown format {fmt!r}; choose one of {FORMATS}")
+    if not path.is_file():
+        raise FileNotFoundError(f"external packing not found: {path}")
+    pos, rad, lo, length, ids = READERS[fmt](path)
+    ids = np.asarray(ids)
+    try:
+        ids = ids.astype(np.int64)
+    except (TypeError, ValueError):
+        _fail(path, "ids must be integers")
+    order = np.argsort(ids, kind="stable")
+    pos, rad, ids = pos[order], rad[order], ids[order]
+    check_arrays(path, pos, rad, lo, length, ids)
+    packing = Packing(positions=pos, radii=rad, box_lo=lo, box_length=length, ids=ids)
+    check_packing(path, packing, overlap_tol)
+    return packing
+
+
+def check_arrays(path, pos, rad, lo, length, ids) -> None:
+    """Raise ``ExternalPackingError`` on malformed arrays (before building a Packing)."""
+    if len(pos) == 0:
+        _fail(path, "no particles")
+    if len(rad) != len(pos) or len(ids) != len(pos):
+        _fail(path, f"{len(pos)} positions but {len(rad)} radii and {len(ids)} ids")
+    if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(rad))):
+        _fail(path, "non-finite position or radius")
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(length))) or np.any(length <= 0):
+        _fail(path, f"box must have finite bounds and positive lengths, got length {length}")
+    if np.any(rad <= 0):
+        _fail(path, f"{int(np.sum(rad <= 0))} particle(s) with non-positive radius")
+    if len(np.unique(ids)) != len(ids):
+        _fail(path, "duplicate particle ids")
+    tol = OUTSIDE_TOL * length
+    outside = np.any((pos < lo - tol) | (pos > lo + length + tol), axis=1)
+    if outside.any():
+        k = int(np.flatnonzero(outside)[0])
+        _fail(
+            path,
+            f"{int(outside.sum())} particle(s) outside the box [{lo}, {lo + length}], "
+            f"e.g. id {ids[k]} at {pos[k]}",
+        )
+
+
+def check_packing(path, packing: Packing, overlap_tol: float) -> None:
+    """Raise ``ExternalPackingError`` if any pair overlaps by more than overlap_tol d."""
+    if overlap_tol < 0:
+        raise ValueError(f"overlap_tol must be >= 0, got {overlap_tol}")
+    try:
+        pairs, gap = geometric_contacts(packing, 0.0)
+    except ValueError as err:
+        _fail(path, str(err))
+    d = packing.mean_diameter
+    worst = gap < -overlap_tol * d
+    if worst.any():
+        k = int(np.argmin(gap))
+        i, j = pairs[k]
+        _fail(
+            path,
+            f"{int(worst.sum())} pair(s) overlap by more than {overlap_tol:g} d; worst: ids "
+            f"{packing.ids[i]} and {packing.ids[j]} overlap by {-gap[k] / d:.3g} d",
+        )
+
+
+def write_packing_dump(packing: Packing, path, timestep: int = 0) -> None:
+    """Write ``packing`` as a LAMMPS ``dump custom`` text file: id x y z radius ix iy iz.
+
+    Positions are wrapped, so the image flags are 0. The caller writes to a temporary file
+    and renames it (see ``analysis.steps.import_packing``).
+    """
+    lo, hi = packing.box_lo, packing.box_lo + packing.box_length
+    with open(path, "w") as fh:
+        fh.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ATOMS\n{packing.N}\n")
+        fh.write("ITEM: BOX BOUNDS pp pp pp\n")
+        for a in range(3):
+            fh.write(f"{lo[a]:.17g} {hi[a]:.17g}\n")
+        fh.write("ITEM: ATOMS id x y z radius ix iy iz\n")
+        for k in range(packing.N):
+            x, y, z = packing.positions[k]
+            fh.write(f"{packing.ids[k]} {x:.17g} {y:.17g} {z:.17g} {packing.radii[k]:.17g} 0 0 0\n")
+
+
+def write_contacts_dump(packing: Packing, pairs: np.ndarray, path, timestep: int = 0) -> None:
+    """Write contact pairs as a LAMMPS ``dump local`` text file: id1 id2 fn ft (both 0 here)."""
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    lo, hi = packing.box_lo, packing.box_lo + packing.box_length
+    with open(path, "w") as fh:
+        fh.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ENTRIES\n{len(pairs)}\n")
+        fh.write("ITEM: BOX BOUNDS pp pp pp\n")
+        for a in range(3):
+            fh.write(f"{lo[a]:.17g} {hi[a]:.17g}\n")
+        fh.write("ITEM: ENTRIES id1 id2 fn ft\n")
+        for i, j in pairs:
+            fh.write(f"{packing.ids[i]} {packing.ids[j]} 0 0\n")

@@ -1,0 +1,158 @@
+"""Step ``import_packing``: a packing made elsewhere -> a packing folder ``ext_{name}``.
+
+The folder ``results/packings/ext_{name}/`` has the layout of the LAMMPS packings:
+
+- ``final.dump``: LAMMPS ``dump custom`` text, ``id x y z radius ix iy iz``;
+- ``contacts.dump``: LAMMPS ``dump local`` text, ``id1 id2 fn ft``: geometric contacts (surface
+  gap <= gap_tol mean diameters), fn = ft = 0 (no forces are known);
+- ``summary.json``: state point (``mu`` as given or NaN; ``Gamma``, ``phi_i``, ``seed`` NaN;
+  ``N``), ``analysis.packing.characterise`` of the packing (Z from the geometric contacts),
+  ``label`` and provenance (source path, sha256, format, versions).
+
+``external_state_points(config)`` gives the ``ext_{name}`` ids the workflow adds to its state
+points, so every downstream stage runs on imported packings unchanged.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import math
+import os
+import platform
+import re
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+import analysis
+from analysis.external import (
+    FORMATS,
+    read_external,
+    write_contacts_dump,
+    write_packing_dump,
+)
+from analysis.io import atomic_write_json
+from analysis.packing import characterise, geometric_contacts
+
+log = logging.getLogger(__name__)
+
+PREFIX = "ext_"
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+ENTRY_KEYS = {"name", "path", "format", "gap_tol", "mu", "label", "overlap_tol"}
+
+
+def _entries(config) -> list[dict]:
+    entries = (config or {}).get("external_packings") or []
+    if not isinstance(entries, list):
+        raise ValueError("config key 'external_packings' must be a list of entries")
+    seen = set()
+    for k, e in enumerate(entries):
+        where = f"external_packings[{k}]"
+        if not isinstance(e, dict):
+            raise ValueError(f"{where} must be a mapping with name, path, format, gap_tol")
+        missing = [key for key in ("name", "path", "format", "gap_tol") if key not in e]
+        if missing:
+            raise ValueError(f"{where}: missing key(s) {missing}")
+        unknown = set(e) - ENTRY_KEYS
+        if unknown:
+            raise ValueError(f"{where}: unknown key(s) {sorted(unknown)}")
+        if not NAME_RE.match(str(e["name"])):
+            raise ValueError(f"{where}: name {e['name']!r} must match {NAME_RE.pattern}")
+        if e["name"] in seen:
+            raise ValueError(f"{where}: duplicate name {e['name']!r}")
+        if e["format"] not in FORMATS:
+            raise ValueError(f"{where}: format {e['format']!r} not one of {FORMATS}")
+        seen.add(e["name"])
+    return entries
+
+
+def external_state_points(config) -> list[str]:
+    """State-point ids ``ext_{name}`` of the ``external_packings`` entries of ``config``."""
+    return [PREFIX + str(e["name"]) for e in _entries(config)]
+
+
+def external_entry(config, sp: str) -> dict:
+    """The ``external_packings`` entry behind state point ``sp`` (``ext_{name}``)."""
+    for e in _entries(config):
+        if PREFIX + str(e["name"]) == sp:
+            return e
+    raise KeyError(f"no external_packings entry for state point {sp!r}")
+
+
+def sha256(path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _atomic(writer, path, *args):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        writer(*args, tmp)
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
+def import_packing(
+    source,
+    final_dump,
+    contacts_dump,
+    summary_json,
+    format: str,
+    gap_tol: float,
+    mu: float | None = None,
+    label: str | None = None,
+    overlap_tol: float = 0.05,
+    force_tol: float = 1e-6,
+    min_contacts_frictionless: int = 4,
+    min_contacts_frictional: int = 2,
+) -> None:
+    """Step ``import_packing``: read ``source`` (``format``), write the three packing files.
+
+    gap_tol : geometric contact when the surface gap is <= gap_tol mean diameters.
+    overlap_tol : refuse the file when a pair overlaps by more than this many diameters.
+    force_tol : passed to ``characterise``.
+    min_contacts_frictionless, min_contacts_frictional : rattler rule of ``characterise``:
+        the frictionless one when ``mu`` is 0, the frictional one when mu > 0 or unknown.
+    """
+    source = Path(source)
+    packing = read_external(source, format, overlap_tol=overlap_tol)
+    pairs, gap = geometric_contacts(packing, gap_tol)
+    log.info(
+        "%s: N=%d, %d geometric contacts (gap <= %g d)", source, packing.N, len(pairs), gap_tol
+    )
+    nan = float("nan")
+    mu = nan if mu is None else float(mu)
+    min_contacts = min_contacts_frictionless if mu == 0 else min_contacts_frictional
+    summary = {"mu": mu, "Gamma": nan, "phi_i": nan, "N": packing.N, "seed": nan}
+    # characterise takes the geometric contacts as force-carrying when no forces are known.
+    summary.update(characterise(packing, force_tol=force_tol, gap_tol=gap_tol,
+                                min_contacts=min_contacts))  # fmt: skip
+    summary["label"] = label if label is not None else source.stem
+    summary["source"] = "external"
+    summary["provenance"] = {
+        "source_path": str(source.resolve()),
+        "sha256": sha256(source),
+        "format": format,
+        "gap_tol": gap_tol,
+        "overlap_tol": overlap_tol,
+        "contacts": f"geometric, surface gap <= {gap_tol:g} d; fn = ft = 0 (no forces)",
+        "versions": {
+            "analysis": analysis.__version__,
+            "python": platform.python_version(),
+            "numpy": np.__version__,
+        },
+    }
+    if math.isnan(summary["phi"]):
+        raise ValueError(f"{source}: volume fraction is not finite")
+    _atomic(lambda p, path: write_packing_dump(p, path), final_dump, packing)
+    _atomic(lambda p, q, path: write_contacts_dump(p, q, path), contacts_dump, packing, pairs)
+    atomic_write_json(summary, summary_json)

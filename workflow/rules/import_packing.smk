@@ -1,0 +1,39 @@
+# Bring your own packing (issue 3): each config entry of external_packings becomes the
+# packing folder results/packings/ext_{name}/ with the layout of the LAMMPS packings, and
+# common.smk adds ext_{name} to STATE_POINTS, so every analysis stage runs on it unchanged.
+
+from analysis.steps.import_packing import external_entry
+
+IMPORT_RESULTS = config["results_dir"]
+
+
+rule import_packing:
+    input:
+        source=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")["path"],
+    output:
+        dump=f"{IMPORT_RESULTS}/packings/ext_{{name}}/final.dump",
+        contacts=f"{IMPORT_RESULTS}/packings/ext_{{name}}/contacts.dump",
+        summary=f"{IMPORT_RESULTS}/packings/ext_{{name}}/summary.json",
+    log:
+        f"{IMPORT_RESULTS}/logs/import_packing/ext_{{name}}.log",
+    wildcard_constraints:
+        name="[A-Za-z0-9][A-Za-z0-9_.-]*",
+    params:
+        format=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")[
+            "format"
+        ],
+        gap_tol=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")[
+            "gap_tol"
+        ],
+        overlap_tol=lambda wildcards: external_entry(
+            config, f"ext_{wildcards.name}"
+        ).get("overlap_tol", 0.05),
+        mu=lambda wildcards: external_entry(config, f"ext_{wildcards.name}").get("mu"),
+        label=lambda wildcards: external_entry(config, f"ext_{wildcards.name}").get(
+            "label"
+        ),
+        force_tol=config["jamming"]["force_tol"],
+        min_contacts_frictionless=config["jamming"]["rattler_min_contacts_frictionless"],
+        min_contacts_frictional=config["jamming"]["rattler_min_contacts_frictional"],
+    script:
+        "../scripts/import_packing.py"

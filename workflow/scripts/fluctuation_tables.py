@@ -1,0 +1,10 @@
+"""Rule `fluctuation_tables`: fluctuations.csv and fluctuation_density.csv over all packings."""
+
+from analysis.steps import redirect_log
+from analysis.steps.fluctuations import fluctuation_tables
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with redirect_log(sm.log[0]):
+    fluctuation_tables(
+        sm.input.clusters, sm.input.density, sm.output.fluctuations, sm.output.density
+    )

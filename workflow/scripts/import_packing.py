@@ -1,0 +1,14 @@
+"""Rule `import_packing`: a packing made elsewhere -> packing folder ext_{name}."""
+
+from analysis.steps import redirect_log
+from analysis.steps.import_packing import import_packing
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with redirect_log(sm.log[0]):
+    import_packing(
+        sm.input.source,
+        sm.output.dump,
+        sm.output.contacts,
+        sm.output.summary,
+        **{k: sm.params[k] for k in sm.params.keys()},
+    )
