@@ -45,7 +45,25 @@ lammps:
   runtime_minutes: 60
   mem_mb: 2000
 
-fluctuations: {}
+fluctuations:
+  n_max_fraction: 0.1       # largest cluster n_max = floor(0.1 N) (paper ~N/10)
+  n_seeds: 0                # 0: every particle of the contact network seeds clusters
+  seed: 1                   # seed of the seed choice when n_seeds > 0
+  blocks_per_side: 3        # 3^3 spatial blocks of seeds for jackknife errors
+  n_min_floor: 8            # linear window starts at n >= 8 ...
+  min_window_ratio: 3.0     # ... and spans n_max / n_min >= 3
+  exponent_tol: 0.1         # linear: |alpha - 1| <= 0.1 for var(W_n) ~ n^alpha ...
+  exponent_err_max: 0.05    # ... with jackknife error of alpha <= 0.05
+  finite_size_correction: true  # fit var(W_n) = sigma2 n (1 - n/N)
+  grid_points: 40           # log-spaced n used in the window search and fit
+  gap_tol: 1.0e-3           # geometric contacts [d] for packings without contacts
+  color_by: Z               # figure 1b colour: Z | mu
+  max_curves: 4             # packings in the figure 1b inset
+
+# Packings made elsewhere: each entry {name, path, format (csv | xyz | lammps-data |
+# lammps-dump), gap_tol [d], optional overlap_tol [d], mu, label} becomes the state point
+# ext_{name} (formats: analysis/external.py).
+external_packings: []
 
 equation_of_state:
   sigma2_model: collapse   # collapse (one ln sigma2(phi) fit to all Z) | per_line

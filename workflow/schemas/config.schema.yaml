@@ -268,8 +268,142 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: Voronoi volume fluctuations (issue 3).
-    properties: {}
+    description: >
+      Voronoi volume fluctuations of clusters of n contacting particles (issue 3). Clusters
+      grow on the largest connected component of the contact network: from each seed,
+      particles are ordered by BFS level, then distance to the seed, then index, and the
+      n-cluster is the first n. Errors are a delete-one-block jackknife over spatial blocks
+      of seeds. The linear (extensive) window of var(W_n) is found as documented in
+      analysis/fluctuations.py; sigma2 is NaN (status no_linear_range) when there is none.
+    properties:
+      n_max_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.1
+        description: Largest cluster size n_max = floor(n_max_fraction N) (paper ~N/10).
+      n_seeds:
+        type: integer
+        minimum: 0
+        maximum: 100000000
+        default: 0
+        description: >
+          Number of cluster seeds, drawn at random (seed below) from the connected
+          component; 0 means every particle of the component.
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 1
+        description: Seed of the random choice of cluster seeds (used when n_seeds > 0).
+      blocks_per_side:
+        type: integer
+        minimum: 2
+        maximum: 10
+        default: 3
+        description: Seeds are grouped in b^3 spatial blocks for the jackknife errors.
+      n_min_floor:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 8
+        description: Smallest cluster size a linear window may start at.
+      min_window_ratio:
+        type: number
+        minimum: 1.5
+        maximum: 1000
+        default: 3.0
+        description: A linear window [n_min, n_max] must span n_max / n_min >= this.
+      exponent_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.1
+        description: >
+          The window is linear when the log-log slope alpha of var(W_n) (finite-box
+          corrected) satisfies |alpha - 1| <= exponent_tol ...
+      exponent_err_max:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+        description: >
+          ... and its jackknife error is at most exponent_err_max (linearity shown, not
+          merely allowed by noise).
+      finite_size_correction:
+        type: boolean
+        default: true
+        description: >
+          Fit var(W_n) = sigma2 n (1 - n/N): the cells tile the periodic box, so a
+          subsystem of n of N particles has fluctuations reduced by (1 - n/N).
+      grid_points:
+        type: integer
+        minimum: 8
+        maximum: 1000
+        default: 40
+        description: Log-spaced cluster sizes used in the window search and fit.
+      gap_tol:
+        type: number
+        minimum: 0
+        maximum: 0.1
+        default: 1.0e-3
+        description: >
+          Geometric contact (surface gap <= gap_tol d) for a packing that comes without
+          contacts.
+      color_by:
+        type: string
+        enum: [Z, mu]
+        default: Z
+        description: Colour of the points of figure 1b.
+      max_curves:
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 4
+        description: Packings shown in the extensivity inset of figure 1b.
+
+  external_packings:
+    type: array
+    default: []
+    description: >
+      Packings made elsewhere ("bring your own packing"). Each becomes a packing folder
+      results/packings/ext_{name}/ (rule import_packing) and state point ext_{name} of every
+      analysis stage. Formats are documented in analysis/external.py.
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, path, format, gap_tol]
+      properties:
+        name:
+          type: string
+          pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+          description: Short unique name; the state point id is ext_{name}.
+        path:
+          type: string
+          minLength: 1
+          description: Path of the file (relative to the working directory).
+        format:
+          type: string
+          enum: [csv, xyz, lammps-data, lammps-dump]
+          description: File format (see analysis/external.py).
+        gap_tol:
+          type: number
+          minimum: 0
+          maximum: 0.5
+          description: Geometric contact when the surface gap is <= gap_tol mean diameters.
+        overlap_tol:
+          type: number
+          minimum: 0
+          maximum: 0.5
+          default: 0.05
+          description: The file is refused if a pair overlaps by more than this many d.
+        mu:
+          type: number
+          minimum: 0
+          description: Friction coefficient if known (NaN otherwise).
+        label:
+          type: string
+          description: Free-text label (default the file name).
 
   equation_of_state:
     type: object
