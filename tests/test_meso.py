@@ -215,7 +215,8 @@ def nontrivial_png(path) -> bool:
     import matplotlib.image as mpimg
 
     img = mpimg.imread(path)[..., :3]
-    colours = np.unique((img.reshape(-1, 3) * 255).astype(int), axis=0)
+    rgb = (img.reshape(-1, 3) * 255).astype(np.int64)
+    colours = np.unique(rgb[:, 0] << 16 | rgb[:, 1] << 8 | rgb[:, 2])
     dark = (img.mean(axis=2) < 0.5).mean()
     return img.shape[0] > 100 and len(colours) > 20 and 0.001 < dark < 0.5
 

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 PANEL_LETTERS = "abcdef"
-THEORY_STYLE = dict(ls=":", lw=1.3)
+THEORY_STYLE = dict(ls=":", lw=1.3, color="0.3")
 
 
 def _note(ax, text: str):
@@ -58,7 +58,7 @@ def _theory_legend(ax) -> None:
     from matplotlib.lines import Line2D
 
     handles, labels = ax.get_legend_handles_labels()
-    handles.append(Line2D([], [], color="0.3", **THEORY_STYLE))
+    handles.append(Line2D([], [], **THEORY_STYLE))
     labels.append("theory, Eq. (5)")
     ax.legend(handles, labels, fontsize="x-small", frameon=False)
 

@@ -21,24 +21,29 @@ def _check(meso_df: pd.DataFrame) -> None:
         raise ValueError("meso table: no rows to plot")
 
 
-def _curves(meso_df: pd.DataFrame):
-    """(Z, rows sorted by X, colour) per Z, coloured from Z = 4 (dark) to Z = 6 (light)."""
+def _curves(meso_df: pd.DataFrame, color=None):
+    """(Z, rows sorted by X, colour) per Z, coloured from Z = 4 (dark) to Z = 6 (light)
+    unless one ``color`` is given."""
     import matplotlib
 
     cmap = matplotlib.colormaps["viridis"]
     for Z, grp in meso_df.groupby("Z", sort=True):
-        yield float(Z), grp.sort_values("X"), cmap(np.clip((float(Z) - 4.0) / 2.2, 0.0, 1.0))
+        c = color if color is not None else cmap(np.clip((float(Z) - 4.0) / 2.2, 0.0, 1.0))
+        yield float(Z), grp.sort_values("X"), c
 
 
-def plot_meso_entropy(ax, meso_df: pd.DataFrame, s_rcp: float = 1.1, legend=True, **line_kw):
+def plot_meso_entropy(
+    ax, meso_df: pd.DataFrame, s_rcp: float = 1.1, legend=True, color=None, **line_kw
+):
     """Fig. 1e: s_meso/lambda + s(phi_RCP) against phi, one curve per Z.
 
     A Z whose phi does not move (Z = 6, the single frictionless state) is drawn as a marker.
     ``line_kw`` go to ``ax.plot`` (e.g. ``ls=":"`` to overlay the theory on simulations);
-    ``legend=False`` leaves the curves unlabelled and the axis labels and legend untouched.
+    ``legend=False`` leaves the curves unlabelled and the axis labels and legend untouched;
+    ``color`` draws every Z in one colour (default: viridis by Z).
     """
     _check(meso_df)
-    for Z, grp, colour in _curves(meso_df):
+    for Z, grp, colour in _curves(meso_df, color):
         phi = grp["phi"].to_numpy(float)
         s = grp["s_meso"].to_numpy(float) + s_rcp
         label = f"theory Z = {Z:g}" if legend else "_nolegend_"
@@ -54,13 +59,13 @@ def plot_meso_entropy(ax, meso_df: pd.DataFrame, s_rcp: float = 1.1, legend=True
     return ax
 
 
-def plot_meso_eos(ax, meso_df: pd.DataFrame, legend=True, **line_kw):
+def plot_meso_eos(ax, meso_df: pd.DataFrame, legend=True, color=None, **line_kw):
     """Fig. 1f: phi against X (log axis, X in V_g/lambda), one curve per Z.
 
-    ``line_kw`` and ``legend`` as in ``plot_meso_entropy``.
+    ``line_kw``, ``legend`` and ``color`` as in ``plot_meso_entropy``.
     """
     _check(meso_df)
-    for Z, grp, colour in _curves(meso_df):
+    for Z, grp, colour in _curves(meso_df, color):
         label = f"theory Z = {Z:g}" if legend else "_nolegend_"
         ax.plot(grp["X"], grp["phi"], color=colour, label=label, **line_kw)
     ax.set_xscale("log")
