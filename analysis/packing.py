@@ -171,13 +171,16 @@ def geometric_contacts(packing: Packing, gap_tol: float = 1e-3) -> tuple[np.ndar
     if np.any(r_max >= 0.5 * packing.box_length):
         raise ValueError("box smaller than two contact distances: contacts are ambiguous")
     pts = packing.centred_positions()
+    # freud finds the candidate pairs (its distances are float32, ~1e-7 relative); the
+    # gaps are recomputed in float64 with the minimum image, since overlaps are ~1e-4 d.
     query = freud.locality.AABBQuery(packing.freud_box(), pts)
-    nlist = query.query(pts, {"r_max": r_max, "exclude_ii": True}).toNeighborList()
+    nlist = query.query(pts, {"r_max": r_max * (1 + 1e-5), "exclude_ii": True}).toNeighborList()
     i = nlist.query_point_indices.astype(np.int64)
     j = nlist.point_indices.astype(np.int64)
     keep = i < j
     i, j = i[keep], j[keep]
-    gap = nlist.distances[keep] - packing.radii[i] - packing.radii[j]
+    dr = minimum_image(packing.positions[j] - packing.positions[i], packing.box_length)
+    gap = np.linalg.norm(dr, axis=1) - packing.radii[i] - packing.radii[j]
     sel = gap <= gap_tol * d
     pairs = np.stack([i[sel], j[sel]], axis=1)
     gap = gap[sel]

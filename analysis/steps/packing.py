@@ -175,6 +175,7 @@ def packing(
     extra = {
         "outdir": staging,
         "workdir": work,
+        "restart": 1 if ckpt else 0,
         "resume": ckpt if ckpt else "none",
         "resume_state": work / "state.in" if ckpt else "none",
     }

@@ -1,0 +1,120 @@
+"""Config validation and the sweep: good configs pass with defaults, bad ones name the key."""
+
+import copy
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from analysis.campaign import (
+    LAMMPS_XMU_MAX,
+    ConfigError,
+    packing_params,
+    state_point_id,
+    state_points,
+    validate_config,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def config():
+    with open(ROOT / "config.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def test_default_config_is_valid_and_complete(config):
+    validate_config(config)
+    assert config["sweep"]["N"] > 0
+    assert math.isinf(max(config["sweep"]["mu"]))
+
+
+def test_defaults_are_filled():
+    cfg = validate_config({"sweep": {"mu": [0.0]}})
+    assert cfg["material"]["shear_modulus"] == pytest.approx(2.9e10)
+    assert cfg["material"]["diameter"] == pytest.approx(1e-4)
+    assert cfg["sweep"]["N"] == 400
+    assert cfg["jamming"]["p_max"] == pytest.approx(2e-6)
+    assert cfg["lammps"]["executable"] == "lmp"
+
+
+@pytest.mark.parametrize(
+    "edit, key, rule",
+    [
+        (lambda c: c["sweep"].__setitem__("mu", [0.1, -1.0]), "sweep.mu[1]", "minimum"),
+        (lambda c: c["sweep"].__setitem__("phi_i", [0.7]), "sweep.phi_i[0]", "maximum"),
+        (lambda c: c["material"].__setitem__("diamter", 1e-4), "material", "unknown key"),
+        (lambda c: c.__setitem__("sweeps", {}), "<top level>", "unknown key"),
+        (lambda c: c["sweep"].__setitem__("N", "many"), "sweep.N", "type"),
+        (
+            lambda c: c["material"].__setitem__("shear_modulus", "2.9e10"),
+            "material.shear_modulus",
+            "type",
+        ),
+        (
+            lambda c: c["material"].__setitem__("poisson_ratio", 0.5),
+            "material.poisson_ratio",
+            "exclusiveMaximum",
+        ),
+        (lambda c: c["sweep"].__setitem__("Gamma", []), "sweep.Gamma", "minItems"),
+        (lambda c: c["jamming"].__setitem__("p_min", 1e-5), "jamming.p_min", "p_min < p_max"),
+    ],
+)
+def test_bad_config_names_key_and_rule(config, edit, key, rule):
+    bad = copy.deepcopy(config)
+    edit(bad)
+    with pytest.raises(ConfigError) as err:
+        validate_config(bad)
+    msg = str(err.value)
+    assert f"'{key}'" in msg
+    assert rule in msg
+
+
+def test_sweep_is_cartesian_product_with_parameter_ids(config):
+    config["sweep"].update(
+        N=500, mu=[0.0, float("inf")], Gamma=[1e-4, 1e-5], phi_i=[0.4], seeds=[1, 2]
+    )
+    validate_config(config)
+    sps = state_points(config)
+    assert len(sps) == 2 * 2 * 1 * 2
+    assert "muinf_Gamma1e-05_phii0.4_N500_seed2" in sps
+    assert sps["mu0_Gamma0.0001_phii0.4_N500_seed1"] == {
+        "mu": 0.0,
+        "Gamma": 1e-4,
+        "phi_i": 0.4,
+        "N": 500,
+        "seed": 1,
+    }
+    assert state_point_id(0.25, 3e-6, 0.55, 10000, 3) == "mu0.25_Gamma3e-06_phii0.55_N10000_seed3"
+
+
+def test_infinite_friction_maps_to_lammps_cap(config):
+    validate_config(config)
+    sp = {"mu": float("inf"), "Gamma": 1e-5, "phi_i": 0.4, "N": 100, "seed": 1}
+    p = packing_params(config, sp)
+    assert p["deck"]["mu"] == LAMMPS_XMU_MAX
+    assert math.isinf(p["state_point"]["mu"])
+    # frictional packings use the frictional rattler threshold, mu = 0 the frictionless one
+    assert p["analysis"]["min_contacts"] == config["jamming"]["rattler_min_contacts_frictional"]
+    p0 = packing_params(config, {**sp, "mu": 0.0})
+    assert p0["analysis"]["min_contacts"] == config["jamming"]["rattler_min_contacts_frictionless"]
+
+
+def test_packing_params_change_only_with_physics(config):
+    validate_config(config)
+    sp = {"mu": 0.5, "Gamma": 1e-5, "phi_i": 0.4, "N": 100, "seed": 1}
+    a = packing_params(config, sp)
+    other = copy.deepcopy(config)
+    other["lammps"]["mpi_ranks"] = 4  # how it runs, not what it computes
+    other["meso"] = {}
+    assert packing_params(other, sp) == a
+    other["material"]["shear_modulus"] = 3.0e10
+    assert packing_params(other, sp) != a
+
+
+def test_all_config_files_are_valid():
+    for path in [ROOT / "config.yaml", *sorted((ROOT / "config").glob("*.yaml"))]:
+        with open(path) as fh:
+            validate_config(yaml.safe_load(fh))

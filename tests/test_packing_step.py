@@ -1,0 +1,241 @@
+"""The packing step: dump reading, summary, failures, resume (tiny real LAMMPS runs)."""
+
+import copy
+import json
+import os
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from analysis.campaign import packing_params, state_points, validate_config
+from analysis.io import DumpFormatError, read_lammps_dump, read_packing, read_summary
+from analysis.packing import characterise
+from analysis.steps.packing import (
+    PackingFailed,
+    lammps_command,
+    packing,
+    packings_table,
+    read_progress,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "data" / "packing_tiny"
+
+
+def tiny_config(**sweep):
+    with open(ROOT / "config.yaml") as fh:
+        cfg = yaml.safe_load(fh)
+    cfg["sweep"].update(
+        {"N": 200, "mu": [0.0], "Gamma": [1e-4], "phi_i": [0.4], "seeds": [3], **sweep}
+    )
+    return validate_config(cfg)
+
+
+def regenerate_tiny():  # pragma: no cover - documentation of tests/data/packing_tiny
+    cfg = tiny_config(N=250, mu=[0.5], seeds=[7])
+    ((sp_id, sp),) = state_points(cfg).items()
+    packing(TINY, "/tmp/work_tiny", sp_id, packing_params(cfg, sp), cfg["lammps"])
+
+
+def test_read_tiny_packing():
+    pk = read_packing(TINY)
+    summary = read_summary(TINY)
+    assert pk.N == summary["N"] == 250
+    assert np.all(np.diff(pk.ids) > 0)
+    assert len(pk.contacts) == summary["n_contacts"] or summary["n_contacts"] <= len(pk.contacts)
+    assert np.all(pk.contacts[:, 0] < pk.contacts[:, 1])
+    assert len(np.unique(pk.contacts, axis=0)) == len(pk.contacts)
+    # LAMMPS' overlapping pairs are exactly the geometric pairs with negative gap
+    from analysis.packing import geometric_contacts
+
+    pairs, gap = geometric_contacts(pk, gap_tol=0.0)
+    overl = {tuple(p) for p, g in zip(pairs, gap, strict=True) if g < 0}
+    assert overl == {tuple(p) for p in pk.contacts}
+    # forces: all normal forces positive; Coulomb condition |f_t| <= mu f_n
+    assert np.all(pk.normal_force > 0)
+    assert np.all(pk.tangential_force <= 0.5 * pk.normal_force * (1 + 1e-9))
+    again = characterise(pk, min_contacts=2)
+    assert again["phi"] == pytest.approx(summary["phi"], rel=1e-12)
+    assert again["Z"] == pytest.approx(summary["Z"], rel=1e-12)
+
+
+def test_dump_reader_errors(tmp_path):
+    bad = tmp_path / "final.dump"
+    bad.write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS pp pp pp\n"
+        "0 1\n0 1\n0 1\nITEM: ATOMS id x y z radius\n1 0 0 0 0.1\n"
+    )
+    with pytest.raises(DumpFormatError, match="announces 3 rows, found 1"):
+        read_lammps_dump(bad)
+    with pytest.raises(FileNotFoundError, match="nothing.dump"):
+        read_lammps_dump(tmp_path / "nothing.dump")
+    (tmp_path / "x.dump").write_text("hello\n")
+    with pytest.raises(DumpFormatError, match="not a LAMMPS text dump"):
+        read_lammps_dump(tmp_path / "x.dump")
+
+
+def test_lammps_command_mpi_and_omp():
+    lmp = {"executable": "lmp", "mpiexec": "mpiexec", "mpi_ranks": 4, "omp_threads": 2}
+    cmd = lammps_command({"N": 10, "mu": 0.5}, lmp, Path("jam.in"), {"outdir": "o"})
+    assert cmd[:3] == ["mpiexec", "-n", "4"]
+    assert cmd[3] == "lmp" and cmd[4:8] == ["-sf", "omp", "-pk", "omp"]
+    assert cmd[cmd.index("N") - 1] == "-var" and cmd[cmd.index("N") + 1] == "10"
+    assert cmd[cmd.index("mu") + 1] == "0.5"
+
+
+FAKE_LMP = textwrap.dedent("""\
+    import sys
+    log = sys.argv[sys.argv.index("-log") + 1]
+    with open(log, "w") as fh:
+        fh.write("LAMMPS (fake)\\nNOT JAMMED: step budget 1000 exhausted while compressing\\n")
+    sys.exit(3)
+""")
+
+
+def test_failed_state_point_is_named_and_leaves_no_output(tmp_path):
+    fake = tmp_path / "fake_lmp.py"
+    fake.write_text(FAKE_LMP)
+    cfg = tiny_config()
+    cfg["lammps"]["executable"] = f"{sys.executable} {fake}"
+    ((sp_id, sp),) = state_points(cfg).items()
+    out = tmp_path / "out"
+    with pytest.raises(PackingFailed) as err:
+        packing(out, tmp_path / "work", sp_id, packing_params(cfg, sp), cfg["lammps"])
+    msg = str(err.value)
+    assert sp_id in msg and "step budget" in msg
+    assert not out.exists()
+
+
+def test_step_budget_failure_with_real_lammps(tmp_path):
+    cfg = tiny_config()
+    cfg["jamming"]["max_steps"] = 1000  # far too few to jam from phi_i = 0.4
+    ((sp_id, sp),) = state_points(cfg).items()
+    with pytest.raises(PackingFailed, match="step budget"):
+        packing(tmp_path / "out", tmp_path / "work", sp_id, packing_params(cfg, sp), cfg["lammps"])
+    assert not (tmp_path / "out" / "summary.json").exists()
+
+
+@pytest.fixture(scope="module")
+def frictionless_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("run")
+    cfg = tiny_config()
+    ((sp_id, sp),) = state_points(cfg).items()
+    summary = packing(tmp / "out", tmp / "work", sp_id, packing_params(cfg, sp), cfg["lammps"])
+    return tmp, cfg, sp_id, sp, summary
+
+
+def test_frictionless_tiny_packing_is_jammed(frictionless_run):
+    tmp, cfg, sp_id, sp, s = frictionless_run
+    assert s["id"] == sp_id
+    assert 0.62 < s["phi"] < 0.66  # RCP within finite-size scatter at N = 200
+    assert 5.7 < s["Z"] < 6.3  # isostatic frictionless
+    assert cfg["jamming"]["p_min"] <= s["pstar"] <= cfg["jamming"]["p_max"]
+    assert s["kinetic_energy_star"] < cfg["jamming"]["ke_tol"] * s["pstar"]
+    assert s["mean_overlap"] < 1e-3
+    assert s["lammps"]["version"].startswith("22 Jul 2025")
+    assert s["params"]["deck"]["G"] == cfg["material"]["shear_modulus"]
+    files = sorted(p.name for p in (tmp / "out").iterdir())
+    assert files == ["contacts.dump", "final.dump", "summary.json", "thermo.csv"]
+    assert not (tmp / "work").exists()  # checkpoints removed after success
+    thermo = pd.read_csv(tmp / "out" / "thermo.csv")
+    assert list(thermo.columns) == ["step", "time", "phi", "pstar", "estar"]
+    assert thermo["step"].is_monotonic_increasing
+    assert thermo["phi"].iloc[0] == pytest.approx(0.4)
+    assert thermo["phi"].iloc[-1] == pytest.approx(s["phi"], rel=1e-6)
+
+
+def test_same_seed_same_packing(frictionless_run, tmp_path):
+    tmp, cfg, sp_id, sp, s = frictionless_run
+    again = packing(
+        tmp_path / "out", tmp_path / "work", sp_id, packing_params(cfg, sp), cfg["lammps"]
+    )
+    assert again["phi"] == s["phi"] and again["Z"] == s["Z"] and again["md_steps"] == s["md_steps"]
+    a = (tmp / "out" / "final.dump").read_text()
+    b = (tmp_path / "out" / "final.dump").read_text()
+    assert a == b
+
+
+def test_interrupted_run_resumes_from_checkpoint(tmp_path):
+    cfg = tiny_config(mu=[float("inf")], Gamma=[1e-5])
+    cfg["protocol"]["checkpoint_every"] = 2000
+    ((sp_id, sp),) = state_points(cfg).items()
+    params = packing_params(cfg, sp)
+    work, out = tmp_path / "work", tmp_path / "out"
+    code = (
+        "import json, sys; from analysis.steps.packing import packing; "
+        f"packing({str(out)!r}, {str(work)!r}, {sp_id!r}, json.loads(sys.argv[1]), "
+        "json.loads(sys.argv[2]))"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, json.dumps(params), json.dumps(cfg["lammps"])],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.time() + 60
+    while time.time() < deadline and not (work / "ckpt.b").exists():
+        time.sleep(0.05)
+    assert (work / "ckpt.b").exists(), "no checkpoint written"
+    os.killpg(proc.pid, 9)
+    proc.wait()
+    assert not (out / "summary.json").exists()
+    s = packing(out, work, sp_id, params, cfg["lammps"])
+    assert s["resumed"] is True
+    assert 0.52 < s["phi"] < 0.62 and 3.8 < s["Z"] < 4.8
+
+
+def test_changed_parameters_do_not_resume(tmp_path):
+    cfg = tiny_config()
+    ((sp_id, sp),) = state_points(cfg).items()
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "params.json").write_text(json.dumps({"params": "old"}))
+    (work / "ckpt.a").write_text("stale")
+    (work / "state.in").write_text("variable stage string compress\n")
+    s = packing(tmp_path / "out", work, sp_id, packing_params(cfg, sp), cfg["lammps"])
+    assert s["resumed"] is False
+
+
+def test_packings_table(tmp_path):
+    packings_table([TINY], tmp_path / "packings.csv")
+    df = pd.read_csv(tmp_path / "packings.csv")
+    for col in [
+        "mu",
+        "Gamma",
+        "phi_i",
+        "N",
+        "seed",
+        "phi",
+        "Z",
+        "z",
+        "pressure",
+        "rattler_fraction",
+    ]:
+        assert col in df.columns
+    assert df.loc[0, "N"] == 250
+    assert df.loc[0, "pressure"] == pytest.approx(read_summary(TINY)["pstar"] * 2.9e10)
+    assert (tmp_path / "packings.csv.provenance.json").is_file()
+
+
+def test_progress_reader_drops_repeated_headers(tmp_path):
+    p = tmp_path / "progress.csv"
+    p.write_text(
+        "step,time,phi,pstar,estar\n0,0,0.4,0,0\n100,1,0.41,0,0\n"
+        "step,time,phi,pstar,estar\n100,1,0.41,0,0\n200,2,0.42,1e-9,0\n"
+    )
+    df = read_progress(p)
+    assert df["step"].tolist() == [0, 100, 200]
+
+
+def test_copy_of_config_is_not_mutated_by_params():
+    cfg = tiny_config()
+    before = copy.deepcopy(cfg)
+    packing_params(cfg, next(iter(state_points(cfg).values())))
+    assert cfg == before
