@@ -48,12 +48,14 @@ lammps:
 fluctuations:
   n_max_fraction: 0.1       # largest cluster n_max = floor(0.1 N) (paper ~N/10)
   n_seeds: 0                # 0: every particle of the contact network seeds clusters
-  seed: 1                   # seed of the seed choice when n_seeds > 0
+  seed: 1                   # seed of the seed choice and of the random tie-break
   blocks_per_side: 3        # 3^3 spatial blocks of seeds for jackknife errors
   n_min_floor: 8            # linear window starts at n >= 8 ...
   min_window_ratio: 3.0     # ... and spans n_max / n_min >= 3
   exponent_tol: 0.1         # linear: |alpha - 1| <= 0.1 for var(W_n) ~ n^alpha ...
-  exponent_err_max: 0.05    # ... with jackknife error of alpha <= 0.05
+  exponent_err_max: 0.05    # ... with jackknife error of alpha <= 0.05 ...
+  exponent_z: 2.0           # ... and |alpha - 1| <= 2 err(alpha)
+  tie_break: random         # order within a BFS level: random (seeded) | distance
   finite_size_correction: true  # fit var(W_n) = sigma2 n (1 - n/N)
   grid_points: 40           # log-spaced n used in the window search and fit
   gap_tol: 1.0e-3           # geometric contacts [d] for packings without contacts

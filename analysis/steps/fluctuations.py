@@ -47,14 +47,16 @@ DEFAULTS = {
     "min_window_ratio": 3.0,
     "exponent_tol": 0.1,
     "exponent_err_max": 0.05,
+    "exponent_z": 2.0,
     "finite_size_correction": True,
     "grid_points": 40,
     "gap_tol": 1.0e-3,
+    "tie_break": "random",
 }
 
 CLUSTER_RULE = (
     "clusters grow on the largest connected component of the contact network; order from "
-    "a seed by (BFS hop level, minimum-image distance to the seed, row index); the n-cluster "
+    "a seed by (BFS hop level, tie-break, row index); the n-cluster "
     "is the first n particles; errors: delete-one-block jackknife over b^3 spatial blocks of "
     "seeds"
 )
@@ -131,6 +133,7 @@ def packing_fluctuations(packing, params: dict | None = None) -> tuple[pd.DataFr
         min_window_ratio=p["min_window_ratio"],
         exponent_tol=p["exponent_tol"],
         exponent_err_max=p["exponent_err_max"],
+        exponent_z=p["exponent_z"],
         finite_size_correction=p["finite_size_correction"],
         grid_points=p["grid_points"],
     )

@@ -295,7 +295,7 @@ properties:
         minimum: 0
         maximum: 4294967295
         default: 1
-        description: Seed of the random choice of cluster seeds (used when n_seeds > 0).
+        description: Seed of the random choice of cluster seeds and of the random tie-break.
       blocks_per_side:
         type: integer
         minimum: 2
@@ -328,8 +328,23 @@ properties:
         maximum: 0.5
         default: 0.05
         description: >
-          ... and its jackknife error is at most exponent_err_max (linearity shown, not
-          merely allowed by noise).
+          ... its jackknife error is at most exponent_err_max (linearity shown, not
+          merely allowed by noise) ...
+      exponent_z:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 2.0
+        description: >
+          ... and alpha is consistent with 1: |alpha - 1| <= exponent_z err(alpha).
+      tie_break:
+        type: string
+        enum: [random, distance]
+        default: random
+        description: >
+          Order within a BFS level: a fixed random rank per particle (seed below) or the
+          distance to the seed. `distance` gives compact clusters but biases <W_n> low
+          (nearest neighbours have the smallest cells).
       finite_size_correction:
         type: boolean
         default: true
