@@ -286,3 +286,35 @@ def test_plot_rejects_bad_table():
     ax = Figure().add_subplot()
     with pytest.raises(ValueError, match="missing columns"):
         plot_meso_eos(ax, pd.DataFrame({"Z": [4.0], "X": [1.0]}))
+
+
+# ------------------------------------------------------------------------- config schema
+@pytest.mark.parametrize(
+    "section, ok",
+    [
+        ({}, True),
+        ({"Z": [4, 5.5, 6], "h_z": 0.5, "normalisation": "paper"}, True),
+        ({"h_z": 1.0}, False),
+        ({"h_z": 0.0}, False),
+        ({"Z": [3.9]}, False),
+        ({"Z": [6.1]}, False),
+        ({"Z": []}, False),
+        ({"normalisation": "bogus"}, False),
+        ({"n_X": 1}, False),
+        ({"unknown": 1}, False),
+    ],
+)
+def test_schema_bounds_meso_section(section, ok):
+    from pathlib import Path
+
+    import jsonschema
+    import yaml
+
+    schema_path = Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+    meso_schema = yaml.safe_load(schema_path.read_text())["properties"]["meso"]
+    errors = list(jsonschema.Draft202012Validator(meso_schema).iter_errors(section))
+    assert (not errors) == ok
+    # the schema defaults are the paper's values and the derived normalisation
+    defaults = {k: v["default"] for k, v in meso_schema["properties"].items()}
+    assert defaults["Z"] == [4.0, 4.5, 5.0, 5.5, 6.0] and defaults["h_z"] == 0.01
+    assert defaults["normalisation"] == "states"
