@@ -125,6 +125,10 @@ def _check_pairs(pairs: np.ndarray, n_points: int) -> np.ndarray:
         )
     if np.any(pairs[:, 0] == pairs[:, 1]):
         raise ValueError("pairs contain self-loops (i == j)")
+    # Fast path: already i < j, unique and sorted (what voronoi_network returns).
+    keys = pairs[:, 0] * n_points + pairs[:, 1]
+    if np.all(pairs[:, 0] < pairs[:, 1]) and np.all(keys[1:] > keys[:-1]):
+        return pairs
     # Simple graph: sort each pair and drop duplicates (periodic images share a pair).
     return np.unique(np.sort(pairs, axis=1), axis=0)
 
@@ -149,28 +153,49 @@ def _gather(indptr: np.ndarray, indices: np.ndarray, nodes: np.ndarray):
 
 
 # --------------------------------------------------------------------------- canonical keys
-_BITS: dict[int, list[int]] = {}
+_BITS_TABLE = 1 << 12
+#: Set bits of every r < 2^12 (rows of clusters with n <= 13), larger r computed on demand.
+_BITS = [[b for b in range(r.bit_length()) if (r >> b) & 1] for r in range(_BITS_TABLE)]
 
 
 def _bits(r: int) -> list[int]:
-    out = _BITS.get(r)
-    if out is None:
-        out = [b for b in range(r.bit_length()) if (r >> b) & 1]
-        if len(_BITS) < 1 << 16:
-            _BITS[r] = out
-    return out
+    if r < _BITS_TABLE:
+        return _BITS[r]
+    return [b for b in range(r.bit_length()) if (r >> b) & 1]
+
+
+class _TrustedGraph(pynauty.Graph):
+    """A ``pynauty.Graph`` built without its per-call validation.
+
+    ``pynauty.Graph.__init__`` checks every vertex and copies every neighbour list through a
+    set (~30 us for a 12-vertex graph, five times the nauty call itself). Cluster graphs are
+    simple and valid by construction, so this subclass sets the four attributes that
+    ``pynauty.certificate`` reads (number_of_vertices, directed, adjacency_dict,
+    vertex_coloring) directly. ``tests/test_shannon.py`` checks that it yields the same
+    certificates as the public constructor.
+    """
+
+    adjacency_dict = None  # shadow the read-only properties of the base class
+    vertex_coloring = None
+
+    def __init__(self, n: int, adjacency: dict, coloring: list):  # noqa: D107
+        self.number_of_vertices = n
+        self.directed = False
+        self.adjacency_dict = adjacency
+        self.vertex_coloring = coloring
 
 
 def _key_from_rows(n: int, rows, mark_seed: bool) -> tuple[int, bool, bytes]:
-    """Class key of the graph whose vertex k is adjacent to the set bits of rows[k] (< k)."""
-    adjacency = {}
-    for k in range(1, n):
-        r = int(rows[k])
-        if r:
-            adjacency[k] = _bits(r)
-    coloring = [{0}] if (mark_seed and n > 1) else []
-    graph = pynauty.Graph(n, adjacency_dict=adjacency, vertex_coloring=coloring)
-    return (n, bool(mark_seed), pynauty.certificate(graph))
+    """Class key of the graph whose vertex k is adjacent to the set bits of rows[k] (< k).
+
+    rows : sequence of n Python ints (row 0 is ignored).
+    """
+    table = _BITS
+    adjacency = {
+        k: table[r] if r < _BITS_TABLE else _bits(r) for k, r in enumerate(rows) if k and r
+    }
+    coloring = [{0}, set(range(1, n))] if (mark_seed and n > 1) else []
+    return (n, bool(mark_seed), pynauty.certificate(_TrustedGraph(n, adjacency, coloring)))
 
 
 def canonical_key(n: int, edges, mark_seed: bool = False) -> tuple[int, bool, bytes]:
@@ -186,8 +211,8 @@ def canonical_key(n: int, edges, mark_seed: bool = False) -> tuple[int, bool, by
         raise ValueError(f"edge endpoints must lie in [0, {n})")
     if np.any(edges[:, 0] == edges[:, 1]):
         raise ValueError("self-loops are not allowed")
-    rows = np.zeros(n, dtype=np.int64)
-    for a, b in {(int(max(e)), int(min(e))) for e in edges}:
+    rows = [0] * n
+    for a, b in {(int(max(e)), int(min(e))) for e in edges.tolist()}:
         rows[a] |= 1 << b
     return _key_from_rows(n, rows, mark_seed)
 
@@ -274,7 +299,9 @@ def _grow_block(indptr, indices, positions, box_length, seeds, n_max, scale) -> 
         if not len(f_s):
             break
         owner, w = _gather(indptr, indices, f_v)
-        keys = np.unique(f_s[owner] * n_points + w)
+        keys = f_s[owner] * n_points + w
+        # From one node per seed (hop 1) the neighbours are already distinct.
+        keys = keys if hop == 1 else np.unique(keys)
         pos = np.searchsorted(reached_keys, keys)
         pos[pos == len(reached_keys)] = 0
         keys = keys[reached_keys[pos] != keys]
@@ -386,7 +413,7 @@ def classify_clusters(
         class_of_key: dict = {}
         class_of_prefix = np.empty(len(uniq), dtype=np.int64)
         for u, rep in enumerate(ok[first]):
-            key = _key_from_rows(n, rows[rep, :n], mark_seed)
+            key = _key_from_rows(n, rows[rep, :n].tolist(), mark_seed)
             cid = class_of_key.get(key)
             if cid is None:
                 cid = class_of_key[key] = len(class_of_key)

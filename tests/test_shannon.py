@@ -106,6 +106,21 @@ def test_certificate_invariant_under_relabelling():
             assert sh.canonical_key(n, relabelled, mark_seed=True) == rooted
 
 
+def test_fast_graph_gives_the_public_certificates():
+    import pynauty
+
+    rng = np.random.default_rng(3)
+    for n in range(1, 16):
+        for _ in range(4):
+            adj = {v: [w for w in range(v) if rng.random() < 0.5] for v in range(n)}
+            edges = [(v, w) for v, ws in adj.items() for w in ws]
+            public = pynauty.certificate(pynauty.Graph(n, adjacency_dict=adj))
+            assert sh.canonical_key(n, edges) == (n, False, public)
+            if n > 1:
+                coloured = pynauty.Graph(n, adjacency_dict=adj, vertex_coloring=[{0}])
+                assert sh.canonical_key(n, edges, True) == (n, True, pynauty.certificate(coloured))
+
+
 def test_duplicate_and_reversed_edges_are_dropped():
     assert sh.canonical_key(3, [(0, 1), (1, 0), (1, 2), (1, 2)]) == sh.canonical_key(
         3, [(0, 1), (1, 2)]
