@@ -4,7 +4,7 @@
 rule packing:
     """One jammed packing of the sweep: LAMMPS jam.in with the state point's -var values."""
     input:
-        deck="lammps_inputs/jam.in",
+        deck=workflow.source_path("../../lammps_inputs/jam.in"),
     output:
         dump=f"{RESULTS}/packings/{{sp}}/final.dump",
         contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
@@ -14,6 +14,8 @@ rule packing:
         "logs/packing/{sp}.log",
     wildcard_constraints:
         sp="mu[^/]+",
+    conda:
+        "../envs/jammed.yaml"
     threads: config["lammps"]["mpi_ranks"] * config["lammps"]["omp_threads"]
     resources:
         runtime=config["lammps"]["runtime_minutes"],
@@ -32,9 +34,16 @@ rule packings_table:
     input:
         expand(f"{RESULTS}/packings/{{sp}}/summary.json", sp=STATE_POINTS),
     output:
-        f"{RESULTS}/tables/packings.csv",
+        report(
+            f"{RESULTS}/tables/packings.csv",
+            caption="../report/packings.rst",
+            category="Tables",
+            subcategory="Packings",
+        ),
     log:
         "logs/packings_table.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/packings_table.py"
 
@@ -44,8 +53,15 @@ rule phase_diagram:
     input:
         f"{RESULTS}/tables/packings.csv",
     output:
-        f"{RESULTS}/figures/phase_diagram.png",
+        report(
+            f"{RESULTS}/figures/phase_diagram.png",
+            caption="../report/phase_diagram.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
     log:
         "logs/phase_diagram.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/phase_diagram.py"

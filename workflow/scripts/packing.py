@@ -10,4 +10,5 @@ with redirect_log(snakemake.log[0]):
         sp_id=snakemake.wildcards.sp,
         params=snakemake.params.physics,
         lammps=snakemake.config["lammps"],
+        deck=Path(snakemake.input.deck),
     )

@@ -1,0 +1,22 @@
+# Paper-scale campaign (Briscoe, Song, Wang, Makse): N = 10,000 grains, mu from 0 to
+# infinity, three compression rates and several initial densities, three replicas each.
+#   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
+# 8 x 3 x 5 x 3 = 360 packings. On one core an N = 10,000 packing takes minutes at
+# Gamma = 1e-4 and hours at 1e-6 (BENCHMARKS.md); give each 4 MPI ranks on a cluster.
+sweep:
+  N: 10000
+  mu: [0.0, 0.01, 0.1, 0.2, 0.3, 1.0, 10.0, .inf]
+  Gamma: [1.0e-4, 1.0e-5, 1.0e-6]
+  phi_i: [0.3, 0.4, 0.5, 0.55, 0.6]
+  seeds: [1, 2, 3]
+jamming:
+  max_refinements: 200
+  max_steps: 100000000
+protocol:
+  checkpoint_every: 100000
+lammps:
+  mpiexec: srun
+  mpi_ranks: 4
+  omp_threads: 1
+  runtime_minutes: 1440
+  mem_mb: 4000

@@ -1,0 +1,101 @@
+"""Workflow-level checks: lint, dry runs (default and SLURM profile), bad config, tiny run."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+pytestmark = pytest.mark.workflow
+
+
+def smk(*args, cwd=ROOT, check=True):
+    proc = subprocess.run([*SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def test_lint():
+    proc = smk("--lint", check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_snakefmt_on_rules():
+    rules = [str(ROOT / "Snakefile"), *map(str, sorted((ROOT / "workflow/rules").glob("*.smk")))]
+    proc = subprocess.run([shutil.which("snakefmt") or "snakefmt", "--check", *rules],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_dry_run_default_campaign():
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    sw = cfg["sweep"]
+    n_packings = len(sw["mu"]) * len(sw["Gamma"]) * len(sw["phi_i"]) * len(sw["seeds"])
+    proc = smk("-n", "--cores", "2", "--forceall")
+    out = proc.stdout + proc.stderr
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
+    assert int(line.split()[-1]) == n_packings
+
+
+def test_dry_run_slurm_profile():
+    proc = smk("-n", "--profile", "workflow/profiles/slurm", "--forceall")
+    assert "packing" in proc.stdout + proc.stderr
+
+
+def test_dry_run_paper_campaign():
+    smk("-n", "--cores", "2", "--forceall", "--configfile", "config/paper.yaml")
+
+
+def test_bad_config_stops_before_any_job(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("sweep:\n  mu: [0.0, -0.5]\n  phi_i: [0.7]\n")
+    proc = smk("-n", "--cores", "1", "--configfile", str(bad), check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "sweep.mu[1]" in out and "minimum" in out
+    assert "sweep.phi_i[0]" in out and "maximum" in out
+    assert "Job stats" not in out
+
+
+def tiny_campaign(tmp_path, **sweep):
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["sweep"].update({"N": 200, "mu": [0.0, float("inf")], "Gamma": [1e-4],
+                         "phi_i": [0.4], "seeds": [1], **sweep})
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    return cfg
+
+
+def test_tiny_end_to_end_campaign(tmp_path):
+    tiny_campaign(tmp_path)
+    smk("--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path))
+    table = pd.read_csv(tmp_path / "results/tables/packings.csv")
+    assert len(table) == 2
+    frictionless = table[table["mu"] == 0].iloc[0]
+    rough = table[table["mu"] == float("inf")].iloc[0]
+    assert frictionless["phi"] > rough["phi"]
+    assert frictionless["Z"] > rough["Z"]
+    assert 5.7 < frictionless["Z"] < 6.3
+    assert (tmp_path / "results/figures/phase_diagram.png").stat().st_size > 10_000
+    # Editing the sweep reruns exactly what changed: one added seed -> one packing per mu.
+    tiny_campaign(tmp_path, seeds=[1, 2])
+    proc = smk("-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory",
+               str(tmp_path))
+    out = proc.stdout + proc.stderr
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
+    assert int(line.split()[-1]) == 2
+    # A changed material constant reruns every packing.
+    cfg = tiny_campaign(tmp_path)
+    cfg["material"]["shear_modulus"] = 3.0e10
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    proc = smk("-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory",
+               str(tmp_path))
+    out = proc.stdout + proc.stderr
+    line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
+    assert int(line.split()[-1]) == 2
