@@ -466,3 +466,26 @@ def test_step_rejects_bad_parameters(tmp_path):
         check_params({"min_face_area": [-1.0]})
     with pytest.raises(ValueError, match="unknown"):
         check_params({"m_max": 3})
+
+
+def test_shannon_step_on_the_tiny_real_packing(tmp_path):
+    from pathlib import Path
+
+    from analysis.steps.shannon import shannon
+
+    folder = Path(__file__).parent / "data" / "packing_tiny"
+    shannon(folder, tmp_path / "H.csv", tmp_path / "e.csv", n_max=9, bootstrap=20)
+    H = pd.read_csv(tmp_path / "H.csv")
+    E = pd.read_csv(tmp_path / "e.csv")
+    assert list(E["min_face_area"]) == [0.0, 0.02, 0.1] and E["primary"].tolist()[0]
+    assert set(H["m_eff"]) == {250} and set(H["m"]) == {1_000_000}  # m > N: a census
+    # Thresholds only remove edges.
+    deg = E.set_index("min_face_area")["mean_degree"]
+    assert deg[0.0] > deg[0.02] > deg[0.1] > 10
+    row = E.iloc[0]
+    assert row["n_window"] == f"{int(row['n_lo'])}-{int(row['n_hi'])}"
+    h = H[H["primary"]].set_index("n")["H"]
+    assert row["s"] == pytest.approx(h[int(row["n_hi"])] - h[int(row["n_hi"]) - 1])
+    assert 0 < row["s"] < 3 and row["s_err"] > 0
+    win = H[H["primary"] & H["in_window"]]
+    assert np.all(win["H_plugin"] <= win["ln_m_eff"] - 2.0)

@@ -12,6 +12,9 @@ depends on the cut).
 
 `shannon_figure`: H(n) with its ln m_eff ceiling, and s against phi.
 
+The network holds every particle, rattlers included (they own Voronoi cells and faces like
+any other particle); the contact network of the packing is not used here.
+
 Units: entropies in nats (lambda = 1), per particle for s.
 """
 
