@@ -29,8 +29,9 @@ def test_lint():
 
 def test_snakefmt_on_rules():
     rules = [str(ROOT / "Snakefile"), *map(str, sorted((ROOT / "workflow/rules").glob("*.smk")))]
-    proc = subprocess.run([shutil.which("snakefmt") or "snakefmt", "--check", *rules],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [shutil.which("snakefmt") or "snakefmt", "--check", *rules], capture_output=True, text=True
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
@@ -66,8 +67,16 @@ def test_bad_config_stops_before_any_job(tmp_path):
 
 def tiny_campaign(tmp_path, **sweep):
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
-    cfg["sweep"].update({"N": 200, "mu": [0.0, float("inf")], "Gamma": [1e-4],
-                         "phi_i": [0.4], "seeds": [1], **sweep})
+    cfg["sweep"].update(
+        {
+            "N": 200,
+            "mu": [0.0, float("inf")],
+            "Gamma": [1e-4],
+            "phi_i": [0.4],
+            "seeds": [1],
+            **sweep,
+        }
+    )
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
     return cfg
 
@@ -85,8 +94,9 @@ def test_tiny_end_to_end_campaign(tmp_path):
     assert (tmp_path / "results/figures/phase_diagram.png").stat().st_size > 10_000
     # Editing the sweep reruns exactly what changed: one added seed -> one packing per mu.
     tiny_campaign(tmp_path, seeds=[1, 2])
-    proc = smk("-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory",
-               str(tmp_path))
+    proc = smk(
+        "-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path)
+    )
     out = proc.stdout + proc.stderr
     line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
     assert int(line.split()[-1]) == 2
@@ -94,8 +104,9 @@ def test_tiny_end_to_end_campaign(tmp_path):
     cfg = tiny_campaign(tmp_path)
     cfg["material"]["shear_modulus"] = 3.0e10
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
-    proc = smk("-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory",
-               str(tmp_path))
+    proc = smk(
+        "-n", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path)
+    )
     out = proc.stdout + proc.stderr
     line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
     assert int(line.split()[-1]) == 2

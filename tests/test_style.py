@@ -1,0 +1,24 @@
+"""The checks this ecosystem's users run, held by the test suite: ruff on the package."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PATHS = ["analysis", "tests", "workflow/scripts", "benchmarks"]
+
+
+def ruff(*args):
+    exe = shutil.which("ruff")
+    assert exe, "ruff is not installed (pip install -e '.[test]')"
+    return subprocess.run([exe, *args, *PATHS], cwd=ROOT, capture_output=True, text=True)
+
+
+def test_ruff_lint():
+    proc = ruff("check")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_ruff_format():
+    proc = ruff("format", "--check")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
