@@ -221,3 +221,31 @@ def test_step_on_tiny_packing(tmp_path):
     for col in ("phi", "Z", "sigma2", "sigma2_err", "n_min", "n_max", "alpha", "fit_status"):
         assert col in dens.columns
     assert len(pd.read_csv(out1)) == 50
+
+
+def test_plots_draw_points_and_windows():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from analysis.plots.fluctuations import plot_extensivity, plot_fluctuation_density
+
+    density = pd.DataFrame({
+        "sp": ["a", "b", "c"], "N": [1000, 1000, 1000], "phi": [0.56, 0.60, 0.63],
+        "Z": [4.1, 5.0, 6.0], "mu": [1.0, 0.1, 0.0], "sigma2": [0.02, 0.01, np.nan],
+        "sigma2_err": [0.002, 0.001, np.nan], "n_min": [10, 12, np.nan],
+        "n_max": [100, 100, np.nan],
+    })  # fmt: skip
+    n = np.arange(1, 101)
+    fluct = pd.concat(
+        [pd.DataFrame({"sp": s, "n": n, "var_W": v * n, "var_W_err": 0.1 * v * n})
+         for s, v in (("a", 0.02), ("b", 0.01), ("c", 0.005))]
+    )  # fmt: skip
+    fig, ax = plt.subplots()
+    assert plot_fluctuation_density(ax, density) is ax
+    assert len(ax.containers) == 2  # two error bars; the NaN packing is only noted
+    inset = ax.inset_axes([0.5, 0.5, 0.4, 0.4])
+    assert plot_extensivity(inset, fluct, density) is inset
+    assert len(inset.get_lines()) == 2 + 2 + 1  # curves a, b; their fits; the n guide
+    plt.close(fig)
