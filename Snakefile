@@ -23,7 +23,28 @@ include: "workflow/rules/meso.smk"
 include: "workflow/rules/report.smk"
 
 
+onsuccess:
+    from analysis.steps.report import print_paper_comparison
+
+    print_paper_comparison(f"{RESULTS}/tables/paper_comparison.csv")
+
+
 rule all:
+    """Every table and figure of the campaign."""
     input:
         f"{RESULTS}/tables/packings.csv",
         f"{RESULTS}/figures/phase_diagram.png",
+        f"{RESULTS}/tables/fluctuations.csv",
+        f"{RESULTS}/tables/fluctuation_density.csv",
+        f"{RESULTS}/figures/fig1b.png",
+        f"{RESULTS}/tables/equation_of_state.csv",
+        f"{RESULTS}/figures/fig1c.png",
+        f"{RESULTS}/figures/fig1d.png",
+        f"{RESULTS}/tables/shannon.csv",
+        f"{RESULTS}/tables/shannon_entropy.csv",
+        f"{RESULTS}/figures/shannon.png",
+        f"{RESULTS}/tables/meso.csv",
+        f"{RESULTS}/figures/fig1e.png",
+        f"{RESULTS}/figures/fig1f.png",
+        f"{RESULTS}/figures/fig1.png",
+        f"{RESULTS}/tables/paper_comparison.csv",

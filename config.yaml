@@ -24,6 +24,7 @@ protocol:
   strain_step: 5.0e-4    # first |dlnV| of the stop-and-relax refinement
   relax_steps: 20000
   check_every: 100
+  check_strain: 1.0e-4   # |dlnV| between pressure checks while compressing
   checkpoint_every: 20000
 
 jamming:

@@ -140,6 +140,7 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "strain_step": proto["strain_step"],
         "relax_steps": proto["relax_steps"],
         "check_every": proto["check_every"],
+        "check_strain": proto["check_strain"],
         "checkpoint_every": proto["checkpoint_every"],
         "p_min": jam["p_min"],
         "p_max": jam["p_max"],

@@ -15,6 +15,7 @@ interrupted or non-jammed run never leaves files that look finished.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import os
@@ -168,7 +169,13 @@ def packing(
     """Make one jammed packing; write ``final.dump``, ``contacts.dump``, ``thermo.csv``,
     ``summary.json`` into ``out_dir``. Raises ``PackingFailed`` naming the state point."""
     out_dir, work = Path(out_dir).resolve(), Path(work_dir).resolve()
-    ckpt = _prepare_work(work, {"params": params, "lammps": lammps})
+    deck_text = Path(deck).read_text()
+    deck_hash = hashlib.sha256(deck_text.encode()).hexdigest()
+    ckpt = _prepare_work(work, {"params": params, "lammps": lammps, "deck_sha256": deck_hash})
+    # LAMMPS re-reads its input file at every `jump SELF`: run a private copy, so that an
+    # edit of lammps_inputs/ while a campaign runs cannot reach a running packing.
+    deck = work / "jam.in"
+    deck.write_text(deck_text)
     staging = work / "staging"
     attempt = len(list(work.glob("log.lammps.*")))
     lammps_log = work / f"log.lammps.{attempt}"
@@ -231,6 +238,7 @@ def packing(
         },
         "lammps": {
             "version": lammps_version(lammps_log),
+            "deck_sha256": deck_hash,
             "Kn": final["Kn"],
             "Kt": final["Kt"],
             "gamma_n": final["gamma_n"],

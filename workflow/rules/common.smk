@@ -1,5 +1,7 @@
 # Shared helpers of the rules: the validated config, the state points, folders.
 
+from pathlib import Path
+
 from analysis.campaign import packing_params, state_points, validate_config
 
 validate_config(config)

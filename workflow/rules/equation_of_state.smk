@@ -5,21 +5,27 @@
 # constant s(phi_RCP)); with "value" the configured s_rcp is used and the Shannon stage is
 # not triggered.
 
-EOS_RESULTS = config.get("results_dir", "results")  # schema may drop results_dir
 EOS_CONFIG = config["equation_of_state"]
-EOS_INPUT = {"fluctuations": f"{EOS_RESULTS}/tables/fluctuation_density.csv"}
+EOS_INPUT = {"fluctuations": f"{RESULTS}/tables/fluctuation_density.csv"}
 if EOS_CONFIG["s_rcp_source"] == "shannon":
-    EOS_INPUT["shannon"] = f"{EOS_RESULTS}/tables/shannon_entropy.csv"
+    EOS_INPUT["shannon"] = f"{RESULTS}/tables/shannon_entropy.csv"
 
 
 rule equation_of_state:
     input:
         unpack(lambda wildcards: EOS_INPUT),
     output:
-        table=f"{EOS_RESULTS}/tables/equation_of_state.csv",
-        provenance=f"{EOS_RESULTS}/tables/equation_of_state.csv.provenance.json",
+        table=report(
+            f"{RESULTS}/tables/equation_of_state.csv",
+            caption="../report/equation_of_state.rst",
+            category="Tables",
+            subcategory="Equation of state",
+        ),
+        provenance=f"{RESULTS}/tables/equation_of_state.csv.provenance.json",
     log:
-        f"{EOS_RESULTS}/logs/equation_of_state.log",
+        f"{RESULTS}/logs/equation_of_state.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         sigma2_model=EOS_CONFIG["sigma2_model"],
         degree=EOS_CONFIG["degree"],
@@ -40,9 +46,16 @@ rule fig1c:
     input:
         table=rules.equation_of_state.output.table,
     output:
-        figure=f"{EOS_RESULTS}/figures/fig1c.png",
+        figure=report(
+            f"{RESULTS}/figures/fig1c.png",
+            caption="../report/fig1c.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
     log:
-        f"{EOS_RESULTS}/logs/fig1c.log",
+        f"{RESULTS}/logs/fig1c.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/fig1c.py"
 
@@ -51,8 +64,15 @@ rule fig1d:
     input:
         table=rules.equation_of_state.output.table,
     output:
-        figure=f"{EOS_RESULTS}/figures/fig1d.png",
+        figure=report(
+            f"{RESULTS}/figures/fig1d.png",
+            caption="../report/fig1d.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
     log:
-        f"{EOS_RESULTS}/logs/fig1d.log",
+        f"{RESULTS}/logs/fig1d.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/fig1d.py"

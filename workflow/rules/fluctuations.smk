@@ -2,21 +2,22 @@
 # contacting particles and the extensive window -> fluctuation density sigma2; tables over
 # all state points (STATE_POINTS, common.smk); figure 1b.
 
-FLUCT_RESULTS = config["results_dir"]
 FLUCT_CONFIG = config["fluctuations"]
 FLUCT_FIG_KEYS = ("color_by", "max_curves")
 
 
 rule fluctuations:
     input:
-        dump=f"{FLUCT_RESULTS}/packings/{{sp}}/final.dump",
-        contacts=f"{FLUCT_RESULTS}/packings/{{sp}}/contacts.dump",
-        summary=f"{FLUCT_RESULTS}/packings/{{sp}}/summary.json",
+        dump=f"{RESULTS}/packings/{{sp}}/final.dump",
+        contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
+        summary=f"{RESULTS}/packings/{{sp}}/summary.json",
     output:
-        clusters=f"{FLUCT_RESULTS}/fluctuations/{{sp}}/clusters.csv",
-        density=f"{FLUCT_RESULTS}/fluctuations/{{sp}}/density.json",
+        clusters=f"{RESULTS}/fluctuations/{{sp}}/clusters.csv",
+        density=f"{RESULTS}/fluctuations/{{sp}}/density.json",
     log:
-        f"{FLUCT_RESULTS}/logs/fluctuations/{{sp}}.log",
+        f"{RESULTS}/logs/fluctuations/{{sp}}.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         physics={k: v for k, v in FLUCT_CONFIG.items() if k not in FLUCT_FIG_KEYS},
     script:
@@ -25,17 +26,25 @@ rule fluctuations:
 
 rule fluctuation_tables:
     input:
-        clusters=expand(
-            f"{FLUCT_RESULTS}/fluctuations/{{sp}}/clusters.csv", sp=STATE_POINTS
-        ),
-        density=expand(
-            f"{FLUCT_RESULTS}/fluctuations/{{sp}}/density.json", sp=STATE_POINTS
-        ),
+        clusters=expand(f"{RESULTS}/fluctuations/{{sp}}/clusters.csv", sp=STATE_POINTS),
+        density=expand(f"{RESULTS}/fluctuations/{{sp}}/density.json", sp=STATE_POINTS),
     output:
-        fluctuations=f"{FLUCT_RESULTS}/tables/fluctuations.csv",
-        density=f"{FLUCT_RESULTS}/tables/fluctuation_density.csv",
+        fluctuations=report(
+            f"{RESULTS}/tables/fluctuations.csv",
+            caption="../report/fluctuations.rst",
+            category="Tables",
+            subcategory="Fluctuations",
+        ),
+        density=report(
+            f"{RESULTS}/tables/fluctuation_density.csv",
+            caption="../report/fluctuation_density.rst",
+            category="Tables",
+            subcategory="Fluctuations",
+        ),
     log:
-        f"{FLUCT_RESULTS}/logs/fluctuation_tables.log",
+        f"{RESULTS}/logs/fluctuation_tables.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/fluctuation_tables.py"
 
@@ -45,9 +54,16 @@ rule fig1b:
         density=rules.fluctuation_tables.output.density,
         fluctuations=rules.fluctuation_tables.output.fluctuations,
     output:
-        figure=f"{FLUCT_RESULTS}/figures/fig1b.png",
+        figure=report(
+            f"{RESULTS}/figures/fig1b.png",
+            caption="../report/fig1b.rst",
+            category="Figure 1",
+            subcategory="Panels",
+        ),
     log:
-        f"{FLUCT_RESULTS}/logs/fig1b.log",
+        f"{RESULTS}/logs/fig1b.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         color_by=FLUCT_CONFIG["color_by"],
         max_curves=FLUCT_CONFIG["max_curves"],

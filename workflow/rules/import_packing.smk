@@ -4,20 +4,20 @@
 
 from analysis.steps.import_packing import external_entry
 
-IMPORT_RESULTS = config["results_dir"]
-
 
 rule import_packing:
     input:
         source=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")["path"],
     output:
-        dump=f"{IMPORT_RESULTS}/packings/ext_{{name}}/final.dump",
-        contacts=f"{IMPORT_RESULTS}/packings/ext_{{name}}/contacts.dump",
-        summary=f"{IMPORT_RESULTS}/packings/ext_{{name}}/summary.json",
+        dump=f"{RESULTS}/packings/ext_{{name}}/final.dump",
+        contacts=f"{RESULTS}/packings/ext_{{name}}/contacts.dump",
+        summary=f"{RESULTS}/packings/ext_{{name}}/summary.json",
     log:
-        f"{IMPORT_RESULTS}/logs/import_packing/ext_{{name}}.log",
+        f"{RESULTS}/logs/import_packing/ext_{{name}}.log",
     wildcard_constraints:
         name="[A-Za-z0-9][A-Za-z0-9_.-]*",
+    conda:
+        "../envs/jammed.yaml"
     params:
         format=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")[
             "format"

@@ -4,25 +4,26 @@
 # equation_of_state.s_rcp_source "shannon" (mean Shannon s over mu = 0 packings, the
 # Shannon table is then an input) or "value" (equation_of_state.s_rcp).
 
-MESO_RESULTS = config.get("results_dir", "results")
 MESO_CONFIG = config["meso"]
 MESO_EOS_CONFIG = config.get("equation_of_state", {})
 MESO_S_RCP_SOURCE = MESO_EOS_CONFIG.get("s_rcp_source", "shannon")
-FIG1E_INPUT = {"table": f"{MESO_RESULTS}/tables/meso.csv"}
+FIG1E_INPUT = {"table": f"{RESULTS}/tables/meso.csv"}
 if MESO_S_RCP_SOURCE == "shannon":
-    FIG1E_INPUT["shannon"] = f"{MESO_RESULTS}/tables/shannon_entropy.csv"
+    FIG1E_INPUT["shannon"] = f"{RESULTS}/tables/shannon_entropy.csv"
 
 
 rule meso:
     output:
         table=report(
-            f"{MESO_RESULTS}/tables/meso.csv",
+            f"{RESULTS}/tables/meso.csv",
             caption="../report/meso.rst",
             category="Tables",
             subcategory="Theory",
         ),
     log:
-        f"{MESO_RESULTS}/logs/meso.log",
+        f"{RESULTS}/logs/meso.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         Z=MESO_CONFIG["Z"],
         h_z=MESO_CONFIG["h_z"],
@@ -39,13 +40,15 @@ rule fig1e:
         unpack(lambda wildcards: FIG1E_INPUT),
     output:
         figure=report(
-            f"{MESO_RESULTS}/figures/fig1e.png",
+            f"{RESULTS}/figures/fig1e.png",
             caption="../report/fig1e.rst",
             category="Figure 1",
             subcategory="Panels",
         ),
     log:
-        f"{MESO_RESULTS}/logs/fig1e.log",
+        f"{RESULTS}/logs/fig1e.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         s_rcp_source=MESO_S_RCP_SOURCE,
         s_rcp=MESO_EOS_CONFIG.get("s_rcp", 1.1),
@@ -58,12 +61,14 @@ rule fig1f:
         table=rules.meso.output.table,
     output:
         figure=report(
-            f"{MESO_RESULTS}/figures/fig1f.png",
+            f"{RESULTS}/figures/fig1f.png",
             caption="../report/fig1f.rst",
             category="Figure 1",
             subcategory="Panels",
         ),
     log:
-        f"{MESO_RESULTS}/logs/fig1f.log",
+        f"{RESULTS}/logs/fig1f.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/fig1f.py"

@@ -4,14 +4,14 @@
 rule packing:
     """One jammed packing of the sweep: LAMMPS jam.in with the state point's -var values."""
     input:
-        deck=workflow.source_path("../../lammps_inputs/jam.in"),
+        deck=str(Path(workflow.basedir) / "lammps_inputs" / "jam.in"),
     output:
         dump=f"{RESULTS}/packings/{{sp}}/final.dump",
         contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
         thermo=f"{RESULTS}/packings/{{sp}}/thermo.csv",
         summary=f"{RESULTS}/packings/{{sp}}/summary.json",
     log:
-        "logs/packing/{sp}.log",
+        f"{RESULTS}/logs/packing/{{sp}}.log",
     wildcard_constraints:
         sp="mu[^/]+",
     conda:
@@ -41,7 +41,7 @@ rule packings_table:
             subcategory="Packings",
         ),
     log:
-        "logs/packings_table.log",
+        f"{RESULTS}/logs/packings_table.log",
     conda:
         "../envs/jammed.yaml"
     script:
@@ -60,7 +60,7 @@ rule phase_diagram:
             subcategory="Panels",
         ),
     log:
-        "logs/phase_diagram.log",
+        f"{RESULTS}/logs/phase_diagram.log",
     conda:
         "../envs/jammed.yaml"
     script:

@@ -4,11 +4,10 @@
 # with the equation_of_state switch (s_rcp_source "shannon" or "value"), as fig1e does;
 # `paper_comparison` always reads the Shannon table (s(phi_RCP) ~ 1.1 is compared).
 
-REPORT_RESULTS = config.get("results_dir", "results")
 REPORT_EOS_CONFIG = config.get("equation_of_state", {})
 REPORT_S_RCP_SOURCE = REPORT_EOS_CONFIG.get("s_rcp_source", "shannon")
 REPORT_TABLES = {
-    name: f"{REPORT_RESULTS}/tables/{name}.csv"
+    name: f"{RESULTS}/tables/{name}.csv"
     for name in (
         "packings",
         "fluctuations",
@@ -37,13 +36,15 @@ rule fig1:
         unpack(lambda wildcards: FIG1_INPUT),
     output:
         figure=report(
-            f"{REPORT_RESULTS}/figures/fig1.png",
+            f"{RESULTS}/figures/fig1.png",
             caption="../report/fig1.rst",
             category="Figure 1",
             subcategory="Composite",
         ),
     log:
-        f"{REPORT_RESULTS}/logs/fig1.log",
+        f"{RESULTS}/logs/fig1.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         s_rcp_source=REPORT_S_RCP_SOURCE,
         s_rcp=REPORT_EOS_CONFIG.get("s_rcp", 1.1),
@@ -59,12 +60,14 @@ rule paper_comparison:
         meso=REPORT_TABLES["meso"],
     output:
         table=report(
-            f"{REPORT_RESULTS}/tables/paper_comparison.csv",
+            f"{RESULTS}/tables/paper_comparison.csv",
             caption="../report/paper_comparison.rst",
             category="Tables",
             subcategory="Comparison with the paper",
         ),
     log:
-        f"{REPORT_RESULTS}/logs/paper_comparison.log",
+        f"{RESULTS}/logs/paper_comparison.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/paper_comparison.py"

@@ -3,7 +3,6 @@
 # mu = 0 value that equation_of_state takes as s(phi_RCP). Uses STATE_POINTS and packing_dir
 # (common.smk).
 
-SHANNON_RESULTS = config["results_dir"]
 SHANNON_CONFIG = config["shannon"]
 
 
@@ -13,10 +12,12 @@ rule shannon:
         contacts=f"{packing_dir('{sp}')}/contacts.dump",
         summary=f"{packing_dir('{sp}')}/summary.json",
     output:
-        H=f"{SHANNON_RESULTS}/shannon/{{sp}}/H.csv",
-        entropy=f"{SHANNON_RESULTS}/shannon/{{sp}}/entropy.csv",
+        H=f"{RESULTS}/shannon/{{sp}}/H.csv",
+        entropy=f"{RESULTS}/shannon/{{sp}}/entropy.csv",
     log:
-        f"{SHANNON_RESULTS}/logs/shannon/{{sp}}.log",
+        f"{RESULTS}/logs/shannon/{{sp}}.log",
+    conda:
+        "../envs/jammed.yaml"
     params:
         n_min=SHANNON_CONFIG["n_min"],
         n_max=SHANNON_CONFIG["n_max"],
@@ -36,14 +37,31 @@ rule shannon:
 
 rule shannon_tables:
     input:
-        H=expand(f"{SHANNON_RESULTS}/shannon/{{sp}}/H.csv", sp=STATE_POINTS),
-        entropy=expand(f"{SHANNON_RESULTS}/shannon/{{sp}}/entropy.csv", sp=STATE_POINTS),
+        H=expand(f"{RESULTS}/shannon/{{sp}}/H.csv", sp=STATE_POINTS),
+        entropy=expand(f"{RESULTS}/shannon/{{sp}}/entropy.csv", sp=STATE_POINTS),
     output:
-        shannon=f"{SHANNON_RESULTS}/tables/shannon.csv",
-        shannon_entropy=f"{SHANNON_RESULTS}/tables/shannon_entropy.csv",
-        shannon_thresholds=f"{SHANNON_RESULTS}/tables/shannon_thresholds.csv",
+        shannon=report(
+            f"{RESULTS}/tables/shannon.csv",
+            caption="../report/shannon.rst",
+            category="Tables",
+            subcategory="Shannon",
+        ),
+        shannon_entropy=report(
+            f"{RESULTS}/tables/shannon_entropy.csv",
+            caption="../report/shannon_entropy.rst",
+            category="Tables",
+            subcategory="Shannon",
+        ),
+        shannon_thresholds=report(
+            f"{RESULTS}/tables/shannon_thresholds.csv",
+            caption="../report/shannon_thresholds.rst",
+            category="Tables",
+            subcategory="Shannon",
+        ),
     log:
-        f"{SHANNON_RESULTS}/logs/shannon_tables.log",
+        f"{RESULTS}/logs/shannon_tables.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/shannon_tables.py"
 
@@ -53,8 +71,15 @@ rule shannon_figure:
         shannon=rules.shannon_tables.output.shannon,
         shannon_entropy=rules.shannon_tables.output.shannon_entropy,
     output:
-        figure=f"{SHANNON_RESULTS}/figures/shannon.png",
+        figure=report(
+            f"{RESULTS}/figures/shannon.png",
+            caption="../report/shannon_figure.rst",
+            category="Figures",
+            subcategory="Shannon",
+        ),
     log:
-        f"{SHANNON_RESULTS}/logs/shannon_figure.log",
+        f"{RESULTS}/logs/shannon_figure.log",
+    conda:
+        "../envs/jammed.yaml"
     script:
         "../scripts/shannon_figure.py"

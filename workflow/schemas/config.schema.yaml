@@ -140,6 +140,15 @@ properties:
         maximum: 1000000
         default: 100
         description: Steps between checks of the stopping criteria and progress lines.
+      check_strain:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-4
+        description: >
+          Volumetric strain |dlnV| between pressure checks while compressing (at most
+          check_every steps apart). Smaller values stop closer to p_max at the cost of a
+          virial evaluation more often (BENCHMARKS.md).
       checkpoint_every:
         type: integer
         minimum: 100
