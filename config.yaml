@@ -23,6 +23,7 @@ protocol:
   neighbor_skin: 0.1     # units of d
   strain_step: 5.0e-4    # first |dlnV| of the stop-and-relax refinement
   relax_steps: 20000
+  relax_damping_time: 1000  # drag time (t0) while relaxing, drains rattlers' energy
   check_every: 100
   check_strain: 1.0e-4   # |dlnV| between pressure checks while compressing
   checkpoint_every: 20000

@@ -134,6 +134,15 @@ properties:
         maximum: 100000000
         default: 20000
         description: Most MD steps of one relaxation at fixed volume.
+      relax_damping_time:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+9
+        default: 1000
+        description: >
+          Drag time tau (units of t0) of a background drag (force -m v / tau, torque
+          -I omega / tau) applied only while relaxing at fixed volume, so that rattlers out
+          of contact lose their kinetic energy. It does not act during compression.
       check_every:
         type: integer
         minimum: 1
