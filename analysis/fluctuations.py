@@ -68,6 +68,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from analysis.packing import minimum_image
+
 __all__ = [
     "ClusterMoments",
     "adjacency",
@@ -168,13 +170,8 @@ def _ordered_batch(
     if tie_key is not None:
         key = tie_key[nodes]
     else:
-        # Minimum-image distance (positions are wrapped, so |dx| < L per axis).
-        dist2 = np.zeros(len(rows))
-        for ax in range(3):
-            dx = np.abs(positions[nodes, ax] - positions[seeds[rows], ax])
-            dx = np.minimum(dx, box_length[ax] - dx)
-            dist2 += dx * dx
-        key = np.sqrt(dist2)
+        dr = minimum_image(positions[nodes] - positions[seeds[rows]], box_length)
+        key = np.linalg.norm(dr, axis=1)
     order = _sort_order(rows, levels, key, nodes, b, level, n)
     rows, nodes = rows[order], nodes[order]
     start = np.searchsorted(rows, np.arange(b))

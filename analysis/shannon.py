@@ -82,6 +82,8 @@ import numpy as np
 import pynauty
 from scipy.special import digamma
 
+from analysis.packing import minimum_image
+
 __all__ = [
     "BIAS_CORRECTIONS",
     "S_ESTIMATORS",
@@ -265,7 +267,7 @@ def grow_clusters(
         raise ValueError(f"n_max must lie in [1, {N_MAX_LIMIT}], got {n_max}")
     indptr, indices = _csr(pairs, n_points)
     if len(pairs):
-        dr = _min_image(positions[pairs[:, 1]] - positions[pairs[:, 0]], box_length)
+        dr = minimum_image(positions[pairs[:, 1]] - positions[pairs[:, 0]], box_length)
         scale = float(np.linalg.norm(dr, axis=1).mean()) * tie_tol
     else:
         scale = float(box_length.max()) * tie_tol
@@ -276,10 +278,6 @@ def grow_clusters(
             indptr, indices, positions, box_length, block, n_max, scale
         )
     return order
-
-
-def _min_image(dr: np.ndarray, box_length: np.ndarray) -> np.ndarray:
-    return dr - box_length * np.round(dr / box_length)
 
 
 def _grow_block(indptr, indices, positions, box_length, seeds, n_max, scale) -> np.ndarray:
@@ -314,7 +312,7 @@ def _grow_block(indptr, indices, positions, box_length, seeds, n_max, scale) -> 
     s = np.concatenate(r_s)
     v = np.concatenate(r_v)
     h = np.concatenate(r_h)
-    dr = _min_image(positions[v] - positions[seeds[s]], box_length)
+    dr = minimum_image(positions[v] - positions[seeds[s]], box_length)
     q = np.rint(dr / scale).astype(np.int64)
     dist = np.rint(np.linalg.norm(dr, axis=1) / scale).astype(np.int64)
     sort = np.lexsort((v, q[:, 2], q[:, 1], q[:, 0], dist, h, s))

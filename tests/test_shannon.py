@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from analysis import shannon as sh
-from analysis.packing import Packing
+from analysis.packing import Packing, minimum_image
 from analysis.voronoi import voronoi_network
 
 
@@ -64,7 +64,7 @@ def reference_orders(pairs, positions, box, seeds, n_max):
         nbrs[i].append(j)
         nbrs[j].append(i)
     scale = np.mean(
-        [np.linalg.norm(sh._min_image(positions[j] - positions[i], box)) for i, j in pairs]
+        [np.linalg.norm(minimum_image(positions[j] - positions[i], box)) for i, j in pairs]
     )
     out = []
     for s in seeds:
@@ -80,7 +80,7 @@ def reference_orders(pairs, positions, box, seeds, n_max):
             frontier = nxt
 
         def key(v, s=s, hop=hop):
-            dr = sh._min_image(positions[v] - positions[s], box)
+            dr = minimum_image(positions[v] - positions[s], box)
             q = np.rint(dr / (scale * 1e-9)).astype(np.int64)
             d = int(np.rint(np.linalg.norm(dr) / (scale * 1e-9)))
             return (hop[v], d, *q.tolist(), v)
