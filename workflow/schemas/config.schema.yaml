@@ -141,8 +141,9 @@ properties:
         default: 1000
         description: >
           Drag time tau (units of t0) of a background drag (force -m v / tau, torque
-          -I omega / tau) applied only while relaxing at fixed volume, so that rattlers out
-          of contact lose their kinetic energy. It does not act during compression.
+          -I omega / tau) applied only in the relaxations of the stop-and-relax refinement
+          (once a load-bearing state was seen), so that rattlers out of contact lose their
+          kinetic energy. It does not act during compression.
       check_every:
         type: integer
         minimum: 1
