@@ -317,3 +317,25 @@ def test_plot_functions_return_axes():
     assert len(ax.get_legend().get_texts()) == len(LINES)
     ax = Figure().add_subplot()
     assert plot_entropy(ax, table) is ax and len(ax.get_legend().get_texts()) == len(LINES)
+
+
+def test_no_extensive_packing_gives_empty_table_not_a_crash(tmp_path, caplog):
+    flu = synthetic_table(LINES, exp_sigma2(), rel_noise=0.05)
+    flu["sigma2"] = np.nan  # e.g. packings too small for an extensive regime
+    flu_path = tmp_path / "fluctuation_density.csv"
+    flu.to_csv(flu_path, index=False)
+    with pytest.raises(ValueError, match="no packing has a finite sigma2"):
+        compute_equation_of_state(flu)
+    out = tmp_path / "equation_of_state.csv"
+    with caplog.at_level(logging.WARNING):
+        equation_of_state(flu_path, out, s_rcp_source="value")
+    table = pd.read_csv(out)
+    assert table.empty and list(table.columns) == EOS_COLUMNS
+    assert "equation of state not computed" in caplog.text
+    import json
+
+    prov = json.loads((tmp_path / "equation_of_state.csv.provenance.json").read_text())
+    assert "no packing has a finite sigma2" in prov["empty_reason"]
+    for step, name in ((fig1c, "fig1c.png"), (fig1d, "fig1d.png")):
+        step(out, tmp_path / name)
+        assert (tmp_path / name).stat().st_size > 1000

@@ -24,6 +24,22 @@ def _lines(eos_df):
         yield label, colour, rows.sort_values("phi")
 
 
+def _finish(ax, eos_df):
+    if eos_df.empty:
+        ax.text(
+            0.5,
+            0.5,
+            "no equation of state:\nno packing with an extensive\nfluctuation regime",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize="small",
+        )
+    else:
+        ax.legend(fontsize="small", frameon=False)
+    return ax
+
+
 def _measured(rows):
     if "extrapolated" in rows:
         return ~rows["extrapolated"].astype(bool).to_numpy()
@@ -43,11 +59,11 @@ def plot_compactivity(ax, eos_df):
         band = ok & np.isfinite(err)
         lo = np.clip(X - err, X * 1e-3, None)  # a band reaching X <= 0 is cut on the log axis
         ax.fill_betweenx(phi[band], lo[band], (X + err)[band], color=colour, alpha=0.25, lw=0)
-    ax.set_xscale("log")
+    if not eos_df.empty:
+        ax.set_xscale("log")
     ax.set_xlabel(r"$X\;[V_g/\lambda]$")
     ax.set_ylabel(r"$\phi$")
-    ax.legend(fontsize="small", frameon=False)
-    return ax
+    return _finish(ax, eos_df)
 
 
 def plot_entropy(ax, eos_df):
@@ -63,5 +79,4 @@ def plot_entropy(ax, eos_df):
         ax.fill_between(phi[band], (s - err)[band], (s + err)[band], color=colour, alpha=0.25, lw=0)
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$s\;[\lambda]$")
-    ax.legend(fontsize="small", frameon=False)
-    return ax
+    return _finish(ax, eos_df)

@@ -141,7 +141,10 @@ def compute_equation_of_state(
         log.warning("dropping packing %s: no finite positive sigma2 / sigma2_err / phi / Z", rec)
     df = df[ok].reset_index(drop=True)
     if df.empty:
-        raise ValueError(f"{names[0]}: no packing has a finite sigma2 (all {len(dropped)} dropped)")
+        raise NothingToIntegrate(
+            f"{names[0]}: no packing has a finite sigma2 (all {len(dropped)} dropped: no "
+            "extensive fluctuation regime was found; larger packings are needed)"
+        )
 
     # phi_RCP
     if cfg["phi_rcp_source"] == "mu0":
@@ -184,7 +187,7 @@ def compute_equation_of_state(
             info["n_below_phi_rlp"] = below
         lines.append((info, grp.index.to_numpy()))
     if all("skipped" in info for info, _ in lines):
-        raise ValueError(
+        raise NothingToIntegrate(
             f"every Z(mu) line has phi_RLP >= phi_RCP = {phi_rcp:.4f} "
             f"(phi_rlp = {cfg['phi_rlp']!r}); nothing to integrate"
         )
@@ -296,12 +299,23 @@ def equation_of_state(fluctuations, table, *, shannon=None, **config) -> None:
         shan = pd.read_csv(shannon)
     elif shannon is not None:
         log.warning("Shannon table %s does not exist", shannon)
-    eos_df, prov = compute_equation_of_state(
-        flu, shan, names=(str(fluctuations), str(shannon)), **config
-    )
+    try:
+        eos_df, prov = compute_equation_of_state(
+            flu, shan, names=(str(fluctuations), str(shannon)), **config
+        )
+    except NothingToIntegrate as err:
+        # A campaign whose packings are too small for an extensive regime still completes:
+        # the table is written empty (header only) and says why, and the log warns.
+        log.warning("equation of state not computed: %s", err)
+        eos_df = pd.DataFrame(columns=EOS_COLUMNS)
+        prov = {"step": "equation_of_state", "empty_reason": str(err), "config": dict(config)}
     prov["inputs"] = {"fluctuations": str(fluctuations), "shannon": shannon and str(shannon)}
     atomic_write_csv(eos_df, table, prov)
     log.info("wrote %s (%d rows, %d lines)", table, len(eos_df), eos_df["mu"].nunique())
+
+
+class NothingToIntegrate(ValueError):
+    """No Z(mu) line has a fluctuation density and a range [phi_RLP, phi] to integrate."""
 
 
 def _figure(table, figure, plot):
