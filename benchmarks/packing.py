@@ -37,13 +37,20 @@ def run_one(mu: float, N: int, bench: int, bench_check: int, out: Path) -> dict:
     cfg["jamming"]["max_refinements"] = 200
     cfg["jamming"]["max_steps"] = 50_000_000
     validate_config(cfg)
-    (sp_id, sp), = state_points(cfg).items()
+    ((sp_id, sp),) = state_points(cfg).items()
     work = out / f"{sp_id}_check{bench_check}"
     work.mkdir(parents=True, exist_ok=True)
     for f in work.iterdir():
         f.unlink()
-    extra = {"outdir": work, "workdir": work, "restart": 0, "resume": "none",
-             "resume_state": "none", "bench": bench, "bench_check": bench_check}
+    extra = {
+        "outdir": work,
+        "workdir": work,
+        "restart": 0,
+        "resume": "none",
+        "resume_state": "none",
+        "bench": bench,
+        "bench_check": bench_check,
+    }
     cmd = lammps_command(packing_params(cfg, sp)["deck"], cfg["lammps"], DECK, extra)
     cmd += ["-log", str(work / "log.lammps"), "-screen", "none"]
     t0 = time.perf_counter()

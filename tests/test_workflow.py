@@ -83,7 +83,8 @@ def tiny_campaign(tmp_path, **sweep):
 
 def test_tiny_end_to_end_campaign(tmp_path):
     tiny_campaign(tmp_path)
-    smk("--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path))
+    proc = smk("--cores", "2", "--snakefile", str(ROOT / "Snakefile"), "--directory", str(tmp_path))
+    assert "Comparison with the paper" in proc.stdout + proc.stderr
     table = pd.read_csv(tmp_path / "results/tables/packings.csv")
     assert len(table) == 2
     frictionless = table[table["mu"] == 0].iloc[0]
@@ -91,7 +92,27 @@ def test_tiny_end_to_end_campaign(tmp_path):
     assert frictionless["phi"] > rough["phi"]
     assert frictionless["Z"] > rough["Z"]
     assert 5.7 < frictionless["Z"] < 6.3
-    assert (tmp_path / "results/figures/phase_diagram.png").stat().st_size > 10_000
+    for fig in ["phase_diagram", "fig1b", "fig1c", "fig1d", "fig1e", "fig1f", "fig1", "shannon"]:
+        assert (tmp_path / f"results/figures/{fig}.png").stat().st_size > 10_000, fig
+    for name in [
+        "fluctuations",
+        "fluctuation_density",
+        "equation_of_state",
+        "shannon",
+        "shannon_entropy",
+        "meso",
+        "paper_comparison",
+    ]:
+        path = tmp_path / f"results/tables/{name}.csv"
+        assert (
+            path.is_file() and (tmp_path / f"results/tables/{name}.csv.provenance.json").is_file()
+        ), name
+    fd = pd.read_csv(tmp_path / "results/tables/fluctuation_density.csv")
+    assert sorted(fd["mu"]) == [0.0, float("inf")]
+    sh = pd.read_csv(tmp_path / "results/tables/shannon_entropy.csv")
+    assert len(sh) == 2
+    comparison = pd.read_csv(tmp_path / "results/tables/paper_comparison.csv")
+    assert "phi_RCP (mean phi, mu = 0)" in set(comparison["quantity"])
     # Editing the sweep reruns exactly what changed: one added seed -> one packing per mu.
     tiny_campaign(tmp_path, seeds=[1, 2])
     proc = smk(
