@@ -18,8 +18,10 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tempfile
 from collections.abc import Mapping
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -83,16 +85,38 @@ def atomic_write_json(obj: Mapping[str, Any], path) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def atomic_write_csv(df: pd.DataFrame, path, provenance: Mapping[str, Any] | None = None) -> None:
-    """Write a table atomically; provenance (if given) goes to ``<path>.provenance.json``.
+def versions() -> dict[str, str]:
+    """Versions of Python and of the packages that make and analyse the packings."""
+    out = {"python": sys.version.split()[0]}
+    for pkg in (
+        "jammed-entropy",
+        "lammps",
+        "numpy",
+        "scipy",
+        "freud-analysis",
+        "pynauty",
+        "pandas",
+        "matplotlib",
+        "snakemake",
+    ):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = "not installed"
+    return out
 
-    The CSV itself stays a plain table that pandas, numpy or a spreadsheet read directly.
+
+def atomic_write_csv(df: pd.DataFrame, path, provenance: Mapping[str, Any] | None = None) -> None:
+    """Write a table atomically, with its provenance in ``<path>.provenance.json``.
+
+    The provenance (what the step passes: inputs, config values, fits) always gets the
+    package versions added. The CSV itself stays a plain table that pandas, numpy or a
+    spreadsheet read directly.
     """
     path, tmp = _atomic_path(path)
     try:
         df.to_csv(tmp, index=False, float_format="%.10g")
-        if provenance is not None:
-            atomic_write_json(provenance, provenance_path(path))
+        atomic_write_json({**(provenance or {}), "versions": versions()}, provenance_path(path))
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)

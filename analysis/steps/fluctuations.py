@@ -16,15 +16,11 @@ from __future__ import annotations
 
 import json
 import logging
-import platform
 from pathlib import Path
 
-import freud
 import numpy as np
 import pandas as pd
-import scipy
 
-import analysis
 from analysis import fluctuations as fl
 from analysis.io import (
     STATE_POINT_COLUMNS,
@@ -32,6 +28,7 @@ from analysis.io import (
     atomic_write_json,
     read_packing,
     read_summary,
+    versions,
 )
 from analysis.packing import geometric_contacts
 from analysis.voronoi import voronoi_volumes
@@ -60,17 +57,6 @@ CLUSTER_RULE = (
     "is the first n particles; errors: delete-one-block jackknife over b^3 spatial blocks of "
     "seeds"
 )
-
-
-def _versions() -> dict:
-    return {
-        "analysis": analysis.__version__,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "freud": freud.__version__,
-        "pandas": pd.__version__,
-    }
 
 
 def _params(params: dict | None) -> dict:
@@ -168,7 +154,7 @@ def fluctuations(packing_dir, clusters_csv, density_json, params: dict | None = 
     record.update(Z=summary["Z"], **fit)
     record["provenance"] = {
         "packing": str(packing_dir),
-        "versions": _versions(),
+        "versions": versions(),
     }
     log.info(
         "sigma2 = %s +- %s, window [%s, %s], status %s",
@@ -212,7 +198,9 @@ def _read_json(path) -> dict:
     return {k: unclean(v) for k, v in data.items()}
 
 
-def fluctuation_tables(clusters_csvs, density_jsons, fluctuations_csv, density_csv) -> None:
+def fluctuation_tables(
+    clusters_csvs, density_jsons, fluctuations_csv, density_csv, config: dict | None = None
+) -> None:
     """Step ``fluctuation_tables``: gather every packing's outputs into two tables.
 
     ``fluctuations.csv``: state point, ``sp``, ``n``, ``mean_W``, ``var_W``, ``var_W_err``.
@@ -248,7 +236,7 @@ def fluctuation_tables(clusters_csvs, density_jsons, fluctuations_csv, density_c
         "inputs": [str(p) for p in density_jsons],
         "units": "W in V_g; sigma2 = var(W_n)/n in V_g^2 per particle",
         "cluster_rule": CLUSTER_RULE,
-        "versions": _versions(),
+        "config": config or {},
     }
     atomic_write_csv(fluct, fluctuations_csv, provenance=prov)
     atomic_write_csv(density, density_csv, provenance=prov)

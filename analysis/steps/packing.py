@@ -25,7 +25,6 @@ import shutil
 import subprocess
 import sys
 import time
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +36,7 @@ from analysis.io import (
     atomic_write_json,
     read_packing,
     read_summary,
+    versions,
 )
 from analysis.packing import characterise
 
@@ -54,26 +54,6 @@ EXIT_REASONS = {
 
 class PackingFailed(RuntimeError):
     """A state point did not produce a jammed packing."""
-
-
-def versions() -> dict[str, str]:
-    """Versions of the packages that make and analyse the packings."""
-    out = {"python": sys.version.split()[0]}
-    for pkg in (
-        "jammed-entropy",
-        "lammps",
-        "numpy",
-        "scipy",
-        "freud-analysis",
-        "pynauty",
-        "pandas",
-        "snakemake",
-    ):
-        try:
-            out[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            out[pkg] = "not installed"
-    return out
 
 
 def lammps_command(

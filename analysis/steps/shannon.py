@@ -281,7 +281,12 @@ def _read_all(paths, columns, what) -> pd.DataFrame:
 
 
 def shannon_tables(
-    H_csvs, entropy_csvs, shannon_csv, shannon_entropy_csv, shannon_thresholds_csv
+    H_csvs,
+    entropy_csvs,
+    shannon_csv,
+    shannon_entropy_csv,
+    shannon_thresholds_csv,
+    config: dict | None = None,
 ) -> None:
     """Step `shannon_tables`: concatenate the per-packing outputs (see module docstring)."""
     H = _read_all(H_csvs, [*STATE_POINT_COLUMNS, *H_COLUMNS], "shannon H")
@@ -290,7 +295,11 @@ def shannon_tables(
         E[col] = E[col].astype(object).where(E[col].notna(), "")
     primary_H = H[H["primary"].astype(bool)].drop(columns="primary")
     primary_E = E[E["primary"].astype(bool)].drop(columns="primary")
-    provenance = dict(step="shannon_tables", inputs=[str(p) for p in [*H_csvs, *entropy_csvs]])
+    provenance = dict(
+        step="shannon_tables",
+        inputs=[str(p) for p in [*H_csvs, *entropy_csvs]],
+        config=config or {},
+    )
     atomic_write_csv(primary_H.reset_index(drop=True), shannon_csv, provenance)
     atomic_write_csv(primary_E.reset_index(drop=True), shannon_entropy_csv, provenance)
     atomic_write_csv(E.reset_index(drop=True), shannon_thresholds_csv, provenance)

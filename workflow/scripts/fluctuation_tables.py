@@ -6,5 +6,9 @@ from analysis.steps.fluctuations import fluctuation_tables
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with redirect_log(sm.log[0]):
     fluctuation_tables(
-        sm.input.clusters, sm.input.density, sm.output.fluctuations, sm.output.density
+        sm.input.clusters,
+        sm.input.density,
+        sm.output.fluctuations,
+        sm.output.density,
+        config=sm.config["fluctuations"],
     )

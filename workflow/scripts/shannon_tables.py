@@ -11,4 +11,5 @@ with redirect_log(sm.log[0]):
         sm.output.shannon,
         sm.output.shannon_entropy,
         sm.output.shannon_thresholds,
+        config=sm.config["shannon"],
     )
