@@ -106,17 +106,22 @@ def versions() -> dict[str, str]:
     return out
 
 
-def atomic_write_csv(df: pd.DataFrame, path, provenance: Mapping[str, Any] | None = None) -> None:
+def atomic_write_csv(
+    df: pd.DataFrame, path, provenance: Mapping[str, Any] | None = None, sidecar: bool = True
+) -> None:
     """Write a table atomically, with its provenance in ``<path>.provenance.json``.
 
     The provenance (what the step passes: inputs, config values, fits) always gets the
     package versions added. The CSV itself stays a plain table that pandas, numpy or a
-    spreadsheet read directly.
+    spreadsheet read directly. ``sidecar=False`` writes no provenance file (for a table whose
+    folder already has its record, like a packing's ``thermo.csv`` beside ``summary.json``).
     """
     path, tmp = _atomic_path(path)
     try:
         df.to_csv(tmp, index=False, float_format="%.10g")
-        atomic_write_json({**(provenance or {}), "versions": versions()}, provenance_path(path))
+        if sidecar:
+            prov = {**(provenance or {}), "versions": versions()}
+            atomic_write_json(prov, provenance_path(path))
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)

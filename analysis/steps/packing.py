@@ -232,7 +232,7 @@ def packing(
         "config": config_snapshot or {},
     }
     out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_csv(read_progress(work / "progress.csv"), out_dir / "thermo.csv")
+    atomic_write_csv(read_progress(work / "progress.csv"), out_dir / "thermo.csv", sidecar=False)
     for name in OUTPUT_FILES:
         os.replace(staging / name, out_dir / name)
     atomic_write_json(summary, out_dir / "summary.json")
