@@ -1,6 +1,6 @@
 results_dir: results
 
-# Default campaign: small enough for a 2-core laptop (about 10 minutes).
+# Default campaign: small enough for a 2-core laptop (about 5 minutes, BENCHMARKS.md).
 # Every key is described, defaulted and bounded in workflow/schemas/config.schema.yaml.
 # The paper-scale campaign is config/paper.yaml (snakemake --configfile config/paper.yaml).
 
@@ -12,7 +12,7 @@ material:
   restitution: 0.3       # normal restitution (sets contact damping)
 
 sweep:
-  N: 1000
+  N: 3000
   mu: [0.0, 0.1, 0.3, 1.0, .inf]
   Gamma: [1.0e-4, 1.0e-5]   # dimensionless: -t0 dlnV/dt, t0 = d sqrt(rho/G)
   phi_i: [0.4]
