@@ -239,3 +239,16 @@ def test_copy_of_config_is_not_mutated_by_params():
     before = copy.deepcopy(cfg)
     packing_params(cfg, next(iter(state_points(cfg).values())))
     assert cfg == before
+
+
+def test_two_mpi_ranks(tmp_path):
+    cfg = tiny_config(mu=[0.5])
+    cfg["lammps"]["mpi_ranks"] = 2
+    ((sp_id, sp),) = state_points(cfg).items()
+    s = packing(tmp_path / "out", tmp_path / "work", sp_id, packing_params(cfg, sp), cfg["lammps"])
+    assert s["lammps"]["command"].startswith("mpiexec -n 2 ")
+    pk = read_packing(tmp_path / "out")
+    assert pk.N == 200
+    # contacts across the rank boundary are listed once
+    assert len(np.unique(pk.contacts, axis=0)) == len(pk.contacts)
+    assert 0.55 < s["phi"] < 0.66 and 3.5 < s["Z"] < 5.5
