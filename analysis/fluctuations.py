@@ -68,6 +68,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from analysis.graph import prefix_table
 from analysis.packing import minimum_image
 
 __all__ = [
@@ -173,13 +174,7 @@ def _ordered_batch(
         dr = minimum_image(positions[nodes] - positions[seeds[rows]], box_length)
         key = np.linalg.norm(dr, axis=1)
     order = _sort_order(rows, levels, key, nodes, b, level, n)
-    rows, nodes = rows[order], nodes[order]
-    start = np.searchsorted(rows, np.arange(b))
-    rank = np.arange(len(rows)) - start[rows]
-    keep = rank < n_max
-    out = np.full((b, n_max), -1, dtype=np.int64)
-    out[rows[keep], rank[keep]] = nodes[keep]
-    return out
+    return prefix_table(rows[order], nodes[order], b, n_max)
 
 
 def _sort_order(rows, levels, dist, nodes, n_rows, max_level, n_nodes) -> np.ndarray:

@@ -82,6 +82,7 @@ import numpy as np
 import pynauty
 from scipy.special import digamma
 
+from analysis.graph import prefix_table
 from analysis.packing import minimum_image
 
 __all__ = [
@@ -316,13 +317,7 @@ def _grow_block(indptr, indices, positions, box_length, seeds, n_max, scale) -> 
     q = np.rint(dr / scale).astype(np.int64)
     dist = np.rint(np.linalg.norm(dr, axis=1) / scale).astype(np.int64)
     sort = np.lexsort((v, q[:, 2], q[:, 1], q[:, 0], dist, h, s))
-    s, v = s[sort], v[sort]
-    first = np.searchsorted(s, np.arange(n_seeds))
-    rank = np.arange(len(s)) - first[s]
-    keep = rank < n_max
-    order = np.full((n_seeds, n_max), -1, dtype=np.int64)
-    order[s[keep], rank[keep]] = v[keep]
-    return order
+    return prefix_table(s[sort], v[sort], n_seeds, n_max)
 
 
 def cluster_bitrows(order: np.ndarray, pairs: np.ndarray, n_points: int) -> np.ndarray:

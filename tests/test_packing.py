@@ -129,3 +129,12 @@ def test_packing_rejects_bad_shapes():
             normal_force=[1.0],
             tangential_force=[0.0],
         )
+
+
+def test_prefix_table():
+    from analysis.graph import prefix_table
+
+    rows = np.array([0, 0, 0, 1, 2, 2])
+    nodes = np.array([5, 3, 9, 7, 1, 4])
+    t = prefix_table(rows, nodes, 4, 2)
+    assert t.tolist() == [[5, 3], [7, -1], [1, 4], [-1, -1]]
