@@ -118,3 +118,44 @@ def test_all_config_files_are_valid():
     for path in [ROOT / "config.yaml", *sorted((ROOT / "config").glob("*.yaml"))]:
         with open(path) as fh:
             validate_config(yaml.safe_load(fh))
+
+
+def _walk(schema, path=""):
+    for key, sub in schema.get("properties", {}).items():
+        yield f"{path}{key}", sub, key in schema.get("required", [])
+        if sub.get("type") == "object":
+            yield from _walk(sub, f"{path}{key}.")
+        if sub.get("type") == "array" and sub.get("items", {}).get("type") == "object":
+            yield from _walk(sub["items"], f"{path}{key}[].")
+
+
+def test_schema_describes_defaults_and_bounds_every_key():
+    from analysis.campaign import load_schema
+
+    schema = load_schema()
+    assert schema["additionalProperties"] is False
+    problems = []
+    for key, sub, required in _walk(schema):
+        if not sub.get("description"):
+            problems.append(f"{key}: no description")
+        if "default" not in sub and not required:
+            problems.append(f"{key}: no default")
+        kind = sub.get("type")
+        if isinstance(kind, list):  # e.g. [number, "null"]
+            kind = next(k for k in kind if k != "null")
+        if kind == "object" and sub.get("additionalProperties", True) is not False:
+            problems.append(f"{key}: object without additionalProperties: false")
+        # friction is the one quantity allowed to be infinite (mu = .inf)
+        upper = {"maximum", "exclusiveMaximum"} & set(sub) or key.endswith(".mu")
+        if kind in ("number", "integer") and not (
+            {"minimum", "exclusiveMinimum"} & set(sub) and upper
+        ):
+            problems.append(f"{key}: {kind} without lower and upper bound")
+        items = sub.get("items", {})
+        if (
+            kind == "array"
+            and items.get("type") in ("number", "integer")
+            and not ({"minimum", "exclusiveMinimum"} & set(items))
+        ):
+            problems.append(f"{key}: array of {items['type']} without a lower bound")
+    assert not problems, "\n".join(problems)

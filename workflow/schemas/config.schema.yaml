@@ -432,12 +432,16 @@ properties:
           default: 0.05
           description: The file is refused if a pair overlaps by more than this many d.
         mu:
-          type: number
+          type: [number, "null"]
           minimum: 0
-          description: Friction coefficient if known (NaN otherwise).
+          default: null
+          description: >
+            Friction coefficient if known (.inf allowed); null (the default) records NaN
+            and uses the frictional rattler threshold.
         label:
-          type: string
-          description: Free-text label (default the file name).
+          type: [string, "null"]
+          default: null
+          description: Free-text label; null (the default) uses the file name.
 
   equation_of_state:
     type: object
