@@ -84,8 +84,8 @@ def test_dump_reader_errors(tmp_path):
 def test_lammps_command_mpi_and_omp():
     lmp = {"executable": "lmp", "mpiexec": "mpiexec", "mpi_ranks": 4, "omp_threads": 2}
     cmd = lammps_command({"N": 10, "mu": 0.5}, lmp, Path("jam.in"), {"outdir": "o"})
-    assert cmd[:3] == ["mpiexec", "-n", "4"]
-    assert cmd[3] == "lmp" and cmd[4:8] == ["-sf", "omp", "-pk", "omp"]
+    assert Path(cmd[0]).name == "mpiexec" and cmd[1:3] == ["-n", "4"]
+    assert Path(cmd[3]).name == "lmp" and cmd[4:8] == ["-sf", "omp", "-pk", "omp"]
     assert cmd[cmd.index("N") - 1] == "-var" and cmd[cmd.index("N") + 1] == "10"
     assert cmd[cmd.index("mu") + 1] == "0.5"
 
@@ -246,7 +246,7 @@ def test_two_mpi_ranks(tmp_path):
     cfg["lammps"]["mpi_ranks"] = 2
     ((sp_id, sp),) = state_points(cfg).items()
     s = packing(tmp_path / "out", tmp_path / "work", sp_id, packing_params(cfg, sp), cfg["lammps"])
-    assert s["lammps"]["command"].startswith("mpiexec -n 2 ")
+    assert " -n 2 " in s["lammps"]["command"] and "mpiexec" in s["lammps"]["command"]
     pk = read_packing(tmp_path / "out")
     assert pk.N == 200
     # contacts across the rank boundary are listed once

@@ -1,6 +1,5 @@
 """Workflow-level checks: lint, dry runs (default and SLURM profile), bad config, tiny run."""
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -27,10 +26,10 @@ def test_lint():
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
-def test_snakefmt_on_rules():
+def test_snakefmt_on_rules(tool):
     rules = [str(ROOT / "Snakefile"), *map(str, sorted((ROOT / "workflow/rules").glob("*.smk")))]
     proc = subprocess.run(
-        [shutil.which("snakefmt") or "snakefmt", "--check", *rules], capture_output=True, text=True
+        [tool("snakefmt") or "snakefmt", "--check", *rules], capture_output=True, text=True
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
 

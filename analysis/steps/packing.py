@@ -56,14 +56,27 @@ class PackingFailed(RuntimeError):
     """A state point did not produce a jammed packing."""
 
 
+def _program(command: str) -> list[str]:
+    words = shlex.split(command)
+    beside = Path(sys.executable).parent / words[0]
+    if len(words[0].split("/")) == 1 and beside.is_file():
+        words[0] = str(beside)
+    return words
+
+
 def lammps_command(
     deck_vars: dict[str, Any], lammps: dict[str, Any], deck: Path, extra_vars: dict[str, Any]
 ) -> list[str]:
-    """The command line: ``[mpiexec -n R] lmp [-sf omp -pk omp T] -in deck -var k v ...``."""
+    """The command line: ``[mpiexec -n R] lmp [-sf omp -pk omp T] -in deck -var k v ...``.
+
+    A bare program name (``lmp``, ``mpiexec``) is taken from the folder of this Python's own
+    console scripts when it is there (the lammps and mpich wheels install them beside
+    ``python``), so the workflow finds them in a virtual environment that is not activated.
+    """
     cmd = []
     if lammps["mpi_ranks"] > 1:
-        cmd += shlex.split(lammps["mpiexec"]) + ["-n", str(lammps["mpi_ranks"])]
-    cmd += shlex.split(lammps["executable"])
+        cmd += _program(lammps["mpiexec"]) + ["-n", str(lammps["mpi_ranks"])]
+    cmd += _program(lammps["executable"])
     if lammps["omp_threads"] > 1:
         cmd += ["-sf", "omp", "-pk", "omp", str(lammps["omp_threads"])]
     cmd += ["-in", str(deck), "-nocite"]
