@@ -185,7 +185,8 @@ def compare_with_paper(
         meas = eos
         if "extrapolated" in eos:
             meas = eos[~eos["extrapolated"].astype(bool)]
-        lines = [g for _, g in meas.groupby("mu")]
+        # A line measured at a single phi (one packing) cannot show a trend: left out.
+        lines = [g for _, g in meas.groupby("mu") if np.isfinite(g["s"]).sum() >= 2]
         dec = [_decreasing(g["phi"], g["s"]) for g in lines]
         frac = float(np.mean(dec)) if dec else nan
         rows.append(
@@ -194,7 +195,8 @@ def compare_with_paper(
                 "fraction of Z lines with s(phi) decreasing",
                 frac,
                 nan,
-                f"{sum(dec)} of {len(dec)} lines of equation_of_state.csv (measured phi range)",
+                f"{sum(dec)} of {len(dec)} lines of equation_of_state.csv measured at two or "
+                "more phi (measured phi range)",
             )
         )
         loose = eos[eos["Z"] == eos["Z"].min()].sort_values("phi")
