@@ -299,19 +299,24 @@ def check_packing(path, packing: Packing, overlap_tol: float) -> None:
         )
 
 
+def _dump_header(fh, packing: Packing, timestep: int, section: str, rows: int, columns: str):
+    """LAMMPS text-dump header: timestep, row count, periodic box, column names."""
+    lo, hi = packing.box_lo, packing.box_lo + packing.box_length
+    fh.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF {section}\n{rows}\n")
+    fh.write("ITEM: BOX BOUNDS pp pp pp\n")
+    for a in range(3):
+        fh.write(f"{lo[a]:.17g} {hi[a]:.17g}\n")
+    fh.write(f"ITEM: {section} {columns}\n")
+
+
 def write_packing_dump(packing: Packing, path, timestep: int = 0) -> None:
     """Write ``packing`` as a LAMMPS ``dump custom`` text file: id x y z radius ix iy iz.
 
     Positions are wrapped, so the image flags are 0. The caller writes to a temporary file
     and renames it (see ``analysis.steps.import_packing``).
     """
-    lo, hi = packing.box_lo, packing.box_lo + packing.box_length
     with open(path, "w") as fh:
-        fh.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ATOMS\n{packing.N}\n")
-        fh.write("ITEM: BOX BOUNDS pp pp pp\n")
-        for a in range(3):
-            fh.write(f"{lo[a]:.17g} {hi[a]:.17g}\n")
-        fh.write("ITEM: ATOMS id x y z radius ix iy iz\n")
+        _dump_header(fh, packing, timestep, "ATOMS", packing.N, "id x y z radius ix iy iz")
         for k in range(packing.N):
             x, y, z = packing.positions[k]
             fh.write(f"{packing.ids[k]} {x:.17g} {y:.17g} {z:.17g} {packing.radii[k]:.17g} 0 0 0\n")
@@ -320,12 +325,7 @@ def write_packing_dump(packing: Packing, path, timestep: int = 0) -> None:
 def write_contacts_dump(packing: Packing, pairs: np.ndarray, path, timestep: int = 0) -> None:
     """Write contact pairs as a LAMMPS ``dump local`` text file: id1 id2 fn ft (both 0 here)."""
     pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
-    lo, hi = packing.box_lo, packing.box_lo + packing.box_length
     with open(path, "w") as fh:
-        fh.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ENTRIES\n{len(pairs)}\n")
-        fh.write("ITEM: BOX BOUNDS pp pp pp\n")
-        for a in range(3):
-            fh.write(f"{lo[a]:.17g} {hi[a]:.17g}\n")
-        fh.write("ITEM: ENTRIES id1 id2 fn ft\n")
+        _dump_header(fh, packing, timestep, "ENTRIES", len(pairs), "id1 id2 fn ft")
         for i, j in pairs:
             fh.write(f"{packing.ids[i]} {packing.ids[j]} 0 0\n")
