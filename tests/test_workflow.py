@@ -112,6 +112,18 @@ def test_tiny_end_to_end_campaign(tmp_path):
     assert len(sh) == 2
     comparison = pd.read_csv(tmp_path / "results/tables/paper_comparison.csv")
     assert "phi_RCP (mean phi, mu = 0)" in set(comparison["quantity"])
+    # The HTML report collects every captioned figure and table.
+    smk(
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(tmp_path),
+        "--report",
+        str(tmp_path / "report.html"),
+    )
+    html = (tmp_path / "report.html").read_text(errors="replace")
+    for name in ["fig1.png", "phase_diagram.png", "paper_comparison.csv", "meso.csv"]:
+        assert name in html, name
     # Editing the sweep reruns exactly what changed: one added seed -> one packing per mu.
     tiny_campaign(tmp_path, seeds=[1, 2])
     proc = smk(
