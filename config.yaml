@@ -19,6 +19,7 @@ sweep:
   seeds: [1]
 
 protocol:
+  gas_speed: 0.0         # rms velocity per component of the initial gas [m/s]; 0: at rest
   timestep: 0.5          # units of t0
   neighbor_skin: 0.1     # units of d
   strain_step: 5.0e-4    # first |dlnV| of the stop-and-relax refinement

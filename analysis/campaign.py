@@ -130,6 +130,7 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "seed": sp["seed"],
         "mu": lammps_xmu(sp["mu"]),
         "Gamma": sp["Gamma"],
+        "gas_speed": proto["gas_speed"],
         "d": mat["diameter"],
         "G": mat["shear_modulus"],
         "nu": mat["poisson_ratio"],

@@ -252,3 +252,17 @@ def test_two_mpi_ranks(tmp_path):
     # contacts across the rank boundary are listed once
     assert len(np.unique(pk.contacts, axis=0)) == len(pk.contacts)
     assert 0.55 < s["phi"] < 0.66 and 3.5 < s["Z"] < 5.5
+
+
+def test_hot_gas_start(tmp_path, frictionless_run):
+    _, cfg, sp_id, sp, cold = frictionless_run
+    hot_cfg = copy.deepcopy(cfg)
+    hot_cfg["protocol"]["gas_speed"] = 0.3
+    params = packing_params(hot_cfg, sp)
+    assert params["deck"]["gas_speed"] == 0.3
+    hot = packing(tmp_path / "out", tmp_path / "work", sp_id, params, cfg["lammps"])
+    # a different trajectory to a jammed state of the same kind
+    assert hot["md_steps"] != cold["md_steps"]
+    assert 0.62 < hot["phi"] < 0.66 and 5.7 < hot["Z"] < 6.3
+    thermo = pd.read_csv(tmp_path / "out" / "thermo.csv")
+    assert thermo["estar"].iloc[1] > 0  # the gas moves before any contact forms

@@ -107,6 +107,17 @@ properties:
     default: {}
     description: Numerical protocol of the compression.
     properties:
+      gas_speed:
+        type: number
+        minimum: 0
+        maximum: 100
+        default: 0.0
+        description: >
+          Root-mean-square velocity per component of the initial gas, m/s (Gaussian, zero
+          total momentum). 0 (default) starts the compression from a gas at rest. Inelastic
+          collisions cool the gas within a few collision times, but a hot start changes the
+          large-scale structure of slowly compressed frictional packings (see the note in
+          docs/physics_check.md).
       timestep:
         type: number
         exclusiveMinimum: 0
