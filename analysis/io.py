@@ -15,6 +15,7 @@ Packing folder layout (one per state point, ``results/packings/{sp}/``):
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -50,6 +51,21 @@ def _atomic_path(path: Path):
     return path, Path(tmp)
 
 
+@contextlib.contextmanager
+def atomic_output(path):
+    """Yield a temporary path beside ``path``; on success rename it onto ``path``.
+
+    Whatever the body writes to the temporary path appears under ``path`` whole or not at
+    all (the temporary file is removed on error).
+    """
+    path, tmp = _atomic_path(path)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
 def _json_default(obj):
     if isinstance(obj, np.integer):
         return int(obj)
@@ -75,14 +91,9 @@ def _clean_json(obj):
 
 def atomic_write_json(obj: Mapping[str, Any], path) -> None:
     """Write ``obj`` as indented JSON, atomically. Infinite floats become the string 'inf'."""
-    path, tmp = _atomic_path(path)
-    try:
-        with open(tmp, "w") as fh:
-            json.dump(_clean_json(obj), fh, indent=2, sort_keys=False, default=_json_default)
-            fh.write("\n")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    with atomic_output(path) as tmp, open(tmp, "w") as fh:
+        json.dump(_clean_json(obj), fh, indent=2, sort_keys=False, default=_json_default)
+        fh.write("\n")
 
 
 def versions() -> dict[str, str]:
@@ -116,15 +127,11 @@ def atomic_write_csv(
     spreadsheet read directly. ``sidecar=False`` writes no provenance file (for a table whose
     folder already has its record, like a packing's ``thermo.csv`` beside ``summary.json``).
     """
-    path, tmp = _atomic_path(path)
-    try:
+    with atomic_output(path) as tmp:
         df.to_csv(tmp, index=False, float_format="%.10g")
         if sidecar:
             prov = {**(provenance or {}), "versions": versions()}
             atomic_write_json(prov, provenance_path(path))
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def provenance_path(path) -> Path:
@@ -135,12 +142,8 @@ def provenance_path(path) -> Path:
 def atomic_savefig(fig, path, **kwargs) -> None:
     """``fig.savefig`` to a temporary file, then rename onto ``path``."""
     path = Path(path)
-    path, tmp = _atomic_path(path.with_suffix(path.suffix))
-    try:
+    with atomic_output(path) as tmp:
         fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", **kwargs)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 # --------------------------------------------------------------------------- LAMMPS dumps
@@ -257,11 +260,11 @@ def read_packing(folder) -> Packing:
     )
 
 
-def read_summary(folder) -> dict[str, Any]:
-    """The ``summary.json`` of a packing folder, with 'inf' strings mapped back to floats."""
-    path = Path(folder) / "summary.json"
+def read_json(path) -> dict[str, Any]:
+    """A JSON record written by ``atomic_write_json``, 'inf'/'-inf'/'nan' strings as floats."""
+    path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"packing summary not found: {path}")
+        raise FileNotFoundError(f"record not found: {path}")
     with open(path) as fh:
         data = json.load(fh)
 
@@ -275,3 +278,11 @@ def read_summary(folder) -> dict[str, Any]:
         return v
 
     return unclean(data)
+
+
+def read_summary(folder) -> dict[str, Any]:
+    """The ``summary.json`` of a packing folder, with 'inf' strings mapped back to floats."""
+    path = Path(folder) / "summary.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"packing summary not found: {path}")
+    return read_json(path)

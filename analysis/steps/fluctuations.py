@@ -14,7 +14,6 @@
 
 from __future__ import annotations
 
-import json
 import logging
 from pathlib import Path
 
@@ -26,6 +25,7 @@ from analysis.io import (
     STATE_POINT_COLUMNS,
     atomic_write_csv,
     atomic_write_json,
+    read_json,
     read_packing,
     read_summary,
     versions,
@@ -185,19 +185,6 @@ DENSITY_COLUMNS = [
 ]
 
 
-def _read_json(path) -> dict:
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"fluctuation fit not found: {path}")
-    with open(path) as fh:
-        data = json.load(fh)
-
-    def unclean(v):
-        return float(v) if isinstance(v, str) and v in ("inf", "-inf", "nan") else v
-
-    return {k: unclean(v) for k, v in data.items()}
-
-
 def fluctuation_tables(
     clusters_csvs, density_jsons, fluctuations_csv, density_csv, config: dict | None = None
 ) -> None:
@@ -213,7 +200,7 @@ def fluctuation_tables(
         raise ValueError("fluctuation_tables: need one clusters.csv per density.json")
     rows, per_n = [], []
     for c_path, d_path in zip(clusters_csvs, density_jsons, strict=True):
-        rec = _read_json(d_path)
+        rec = read_json(d_path)
         sp_cols = {k: rec[k] for k in STATE_POINT_COLUMNS}
         row = {**sp_cols, "sp": rec["sp"]}
         row.update({k: rec[k] for k in DENSITY_COLUMNS if k != "fit_status"})

@@ -18,10 +18,8 @@ from __future__ import annotations
 import hashlib
 import logging
 import math
-import os
 import platform
 import re
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +31,7 @@ from analysis.external import (
     write_contacts_dump,
     write_packing_dump,
 )
-from analysis.io import atomic_write_json
+from analysis.io import atomic_output, atomic_write_json
 from analysis.packing import characterise, geometric_contacts
 
 log = logging.getLogger(__name__)
@@ -89,18 +87,6 @@ def sha256(path) -> str:
     return h.hexdigest()
 
 
-def _atomic(writer, path, *args):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        writer(*args, tmp)
-        os.replace(tmp, path)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
-
-
 def import_packing(
     source,
     final_dump,
@@ -153,6 +139,8 @@ def import_packing(
     }
     if math.isnan(summary["phi"]):
         raise ValueError(f"{source}: volume fraction is not finite")
-    _atomic(lambda p, path: write_packing_dump(p, path), final_dump, packing)
-    _atomic(lambda p, q, path: write_contacts_dump(p, q, path), contacts_dump, packing, pairs)
+    with atomic_output(final_dump) as tmp:
+        write_packing_dump(packing, tmp)
+    with atomic_output(contacts_dump) as tmp:
+        write_contacts_dump(packing, pairs, tmp)
     atomic_write_json(summary, summary_json)
