@@ -4,7 +4,7 @@ Everything that touches a path lives here or in ``analysis.steps``; the numerica
 does. Writers are atomic: they write a temporary file beside the target and ``os.replace``
 it, so an output is either complete or absent, never half-written.
 
-Packing folder layout (one per state point, ``results/packings/{sp}/``):
+Packing folder layout (one per state point, ``results/packing/{sp}/``):
 
 - ``final.dump``    LAMMPS ``dump custom``: ``id x y z radius ix iy iz`` and the box.
 - ``contacts.dump`` LAMMPS ``dump local``: ``id1 id2`` and the contact force terms

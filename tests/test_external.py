@@ -169,7 +169,7 @@ def test_import_step_writes_packing_folder(tmp_path):
     p = small_packing()
     src = tmp_path / "mine.csv"
     write_csv(p, src)
-    out = tmp_path / "packings" / "ext_mine"
+    out = tmp_path / "packing" / "ext_mine"
     import_packing(
         src, out / "final.dump", out / "contacts.dump", out / "summary.json",
         format="csv", gap_tol=0.1, mu=0.3, label="test",

@@ -1,6 +1,6 @@
 """Step ``import_packing``: a packing made elsewhere -> a packing folder ``ext_{name}``.
 
-The folder ``results/packings/ext_{name}/`` has the layout of the LAMMPS packings:
+The folder ``results/packing/ext_{name}/`` has the layout of the LAMMPS packings:
 
 - ``final.dump``: LAMMPS ``dump custom`` text, ``id x y z radius ix iy iz``;
 - ``contacts.dump``: LAMMPS ``dump local`` text, ``id1 id2 fn ft``: geometric contacts (surface

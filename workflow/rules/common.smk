@@ -27,7 +27,7 @@ STATE_POINTS = list(SWEEP) + external_ids()
 
 
 def packing_dir(sp):
-    return f"{RESULTS}/packings/{sp}"
+    return f"{RESULTS}/packing/{sp}"
 
 
 def packing_files(sp):

@@ -8,9 +8,9 @@ FLUCT_FIG_KEYS = ("color_by", "max_curves")
 
 rule fluctuations:
     input:
-        dump=f"{RESULTS}/packings/{{sp}}/final.dump",
-        contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
-        summary=f"{RESULTS}/packings/{{sp}}/summary.json",
+        dump=f"{RESULTS}/packing/{{sp}}/final.dump",
+        contacts=f"{RESULTS}/packing/{{sp}}/contacts.dump",
+        summary=f"{RESULTS}/packing/{{sp}}/summary.json",
     output:
         clusters=f"{RESULTS}/fluctuations/{{sp}}/clusters.csv",
         density=f"{RESULTS}/fluctuations/{{sp}}/density.json",

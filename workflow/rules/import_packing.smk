@@ -1,5 +1,5 @@
 # Bring your own packing (issue 3): each config entry of external_packings becomes the
-# packing folder results/packings/ext_{name}/ with the layout of the LAMMPS packings, and
+# packing folder results/packing/ext_{name}/ with the layout of the LAMMPS packings, and
 # common.smk adds ext_{name} to STATE_POINTS, so every analysis stage runs on it unchanged.
 
 from analysis.steps.import_packing import external_entry
@@ -9,9 +9,9 @@ rule import_packing:
     input:
         source=lambda wildcards: external_entry(config, f"ext_{wildcards.name}")["path"],
     output:
-        dump=f"{RESULTS}/packings/ext_{{name}}/final.dump",
-        contacts=f"{RESULTS}/packings/ext_{{name}}/contacts.dump",
-        summary=f"{RESULTS}/packings/ext_{{name}}/summary.json",
+        dump=f"{RESULTS}/packing/ext_{{name}}/final.dump",
+        contacts=f"{RESULTS}/packing/ext_{{name}}/contacts.dump",
+        summary=f"{RESULTS}/packing/ext_{{name}}/summary.json",
     log:
         f"{RESULTS}/logs/import_packing/ext_{{name}}.log",
     wildcard_constraints:

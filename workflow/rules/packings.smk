@@ -6,10 +6,10 @@ rule packing:
     input:
         deck=str(Path(workflow.basedir) / "lammps_inputs" / "jam.in"),
     output:
-        dump=f"{RESULTS}/packings/{{sp}}/final.dump",
-        contacts=f"{RESULTS}/packings/{{sp}}/contacts.dump",
-        thermo=f"{RESULTS}/packings/{{sp}}/thermo.csv",
-        summary=f"{RESULTS}/packings/{{sp}}/summary.json",
+        dump=f"{RESULTS}/packing/{{sp}}/final.dump",
+        contacts=f"{RESULTS}/packing/{{sp}}/contacts.dump",
+        thermo=f"{RESULTS}/packing/{{sp}}/thermo.csv",
+        summary=f"{RESULTS}/packing/{{sp}}/summary.json",
     log:
         f"{RESULTS}/logs/packing/{{sp}}.log",
     wildcard_constraints:
@@ -32,7 +32,7 @@ rule packing:
 rule packings_table:
     """results/tables/packings.csv: one row per packing."""
     input:
-        expand(f"{RESULTS}/packings/{{sp}}/summary.json", sp=STATE_POINTS),
+        expand(f"{RESULTS}/packing/{{sp}}/summary.json", sp=STATE_POINTS),
     output:
         report(
             f"{RESULTS}/tables/packings.csv",

@@ -412,7 +412,7 @@ properties:
     default: []
     description: >
       Packings made elsewhere ("bring your own packing"). Each becomes a packing folder
-      results/packings/ext_{name}/ (rule import_packing) and state point ext_{name} of every
+      results/packing/ext_{name}/ (rule import_packing) and state point ext_{name} of every
       analysis stage. Formats are documented in analysis/external.py.
     items:
       type: object
