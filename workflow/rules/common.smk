@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from analysis.campaign import packing_params, state_points, validate_config
+from analysis.steps.import_packing import external_state_points
 
 validate_config(config)
 
@@ -13,17 +14,15 @@ RESULTS = config["results_dir"]
 SWEEP = state_points(config)
 
 
-def external_ids():
-    """Ids of packings made elsewhere (config key external_packings), if any."""
-    try:
-        from analysis.steps.import_packing import external_state_points
-    except ImportError:
-        return []
-    return external_state_points(config)
-
-
 #: Every packing the analysis stages run on: the sweep, then imported packings.
-STATE_POINTS = list(SWEEP) + external_ids()
+STATE_POINTS = list(SWEEP) + external_state_points(config)
+
+#: Where s(phi_RCP) comes from, for every stage that adds it (equation_of_state, fig1e,
+#: fig1): "shannon" (mean Shannon s at mu = 0; the Shannon table is then an input) or
+#: "value" (equation_of_state.s_rcp).
+S_RCP_SOURCE = config["equation_of_state"]["s_rcp_source"]
+S_RCP = config["equation_of_state"]["s_rcp"]
+SHANNON_ENTROPY_TABLE = f"{RESULTS}/tables/shannon_entropy.csv"
 
 
 def packing_dir(sp):

@@ -7,8 +7,8 @@
 
 EOS_CONFIG = config["equation_of_state"]
 EOS_INPUT = {"fluctuations": f"{RESULTS}/tables/fluctuation_density.csv"}
-if EOS_CONFIG["s_rcp_source"] == "shannon":
-    EOS_INPUT["shannon"] = f"{RESULTS}/tables/shannon_entropy.csv"
+if S_RCP_SOURCE == "shannon":
+    EOS_INPUT["shannon"] = SHANNON_ENTROPY_TABLE
 
 
 rule equation_of_state:

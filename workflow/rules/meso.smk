@@ -5,11 +5,9 @@
 # Shannon table is then an input) or "value" (equation_of_state.s_rcp).
 
 MESO_CONFIG = config["meso"]
-MESO_EOS_CONFIG = config.get("equation_of_state", {})
-MESO_S_RCP_SOURCE = MESO_EOS_CONFIG.get("s_rcp_source", "shannon")
 FIG1E_INPUT = {"table": f"{RESULTS}/tables/meso.csv"}
-if MESO_S_RCP_SOURCE == "shannon":
-    FIG1E_INPUT["shannon"] = f"{RESULTS}/tables/shannon_entropy.csv"
+if S_RCP_SOURCE == "shannon":
+    FIG1E_INPUT["shannon"] = SHANNON_ENTROPY_TABLE
 
 
 rule meso:
@@ -50,8 +48,8 @@ rule fig1e:
     conda:
         "../envs/jammed.yaml"
     params:
-        s_rcp_source=MESO_S_RCP_SOURCE,
-        s_rcp=MESO_EOS_CONFIG.get("s_rcp", 1.1),
+        s_rcp_source=S_RCP_SOURCE,
+        s_rcp=S_RCP,
     script:
         "../scripts/fig1e.py"
 

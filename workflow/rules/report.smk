@@ -4,8 +4,6 @@
 # with the equation_of_state switch (s_rcp_source "shannon" or "value"), as fig1e does;
 # `paper_comparison` always reads the Shannon table (s(phi_RCP) ~ 1.1 is compared).
 
-REPORT_EOS_CONFIG = config.get("equation_of_state", {})
-REPORT_S_RCP_SOURCE = REPORT_EOS_CONFIG.get("s_rcp_source", "shannon")
 REPORT_TABLES = {
     name: f"{RESULTS}/tables/{name}.csv"
     for name in (
@@ -27,7 +25,7 @@ FIG1_INPUT = {
         "meso",
     )
 }
-if REPORT_S_RCP_SOURCE == "shannon":
+if S_RCP_SOURCE == "shannon":
     FIG1_INPUT["shannon"] = REPORT_TABLES["shannon_entropy"]
 
 
@@ -46,8 +44,8 @@ rule fig1:
     conda:
         "../envs/jammed.yaml"
     params:
-        s_rcp_source=REPORT_S_RCP_SOURCE,
-        s_rcp=REPORT_EOS_CONFIG.get("s_rcp", 1.1),
+        s_rcp_source=S_RCP_SOURCE,
+        s_rcp=S_RCP,
     script:
         "../scripts/fig1.py"
 
