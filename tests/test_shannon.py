@@ -395,6 +395,18 @@ def write_packing(folder, positions, box, mu=0.0, radius=0.45):
     (folder / "summary.json").write_text(json.dumps(summary))
 
 
+#: Small, fast settings of the step tests (a few thousand clusters, n <= 8).
+STEP_PARAMS = dict(
+    n_max=8,
+    m=5000,
+    min_face_area=[0.0, 0.1],
+    bootstrap=10,
+    window_n_min=3,
+    ceiling_margin=1.0,
+    max_class_fraction=0.3,
+)
+
+
 def test_shannon_steps_end_to_end(tmp_path):
     from analysis.steps.shannon import shannon, shannon_figure, shannon_tables
 
@@ -406,18 +418,7 @@ def test_shannon_steps_end_to_end(tmp_path):
         write_packing(folder, pos + 0.05 * rng.standard_normal(pos.shape), box, mu=mu)
         h_paths.append(tmp_path / "shannon" / f"mu{mu}" / "H.csv")
         e_paths.append(tmp_path / "shannon" / f"mu{mu}" / "entropy.csv")
-        shannon(
-            folder,
-            h_paths[k],
-            e_paths[k],
-            n_max=8,
-            m=5000,
-            min_face_area=[0.0, 0.1],
-            bootstrap=10,
-            window_n_min=3,
-            ceiling_margin=1.0,
-            max_class_fraction=0.3,
-        )
+        shannon(folder, h_paths[k], e_paths[k], **STEP_PARAMS)
     out = tmp_path / "tables"
     shannon_tables(
         h_paths,
@@ -438,18 +439,7 @@ def test_shannon_steps_end_to_end(tmp_path):
     assert np.all(H["H"] <= H["ln_m_eff"] + 0.1)
     # Step outputs are deterministic.
     again = tmp_path / "again.csv"
-    shannon(
-        tmp_path / "packings" / "mu0.0",
-        again,
-        tmp_path / "again_e.csv",
-        n_max=8,
-        m=5000,
-        min_face_area=[0.0, 0.1],
-        bootstrap=10,
-        window_n_min=3,
-        ceiling_margin=1.0,
-        max_class_fraction=0.3,
-    )
+    shannon(tmp_path / "packings" / "mu0.0", again, tmp_path / "again_e.csv", **STEP_PARAMS)
     pd.testing.assert_frame_equal(pd.read_csv(again), pd.read_csv(h_paths[0]))
     shannon_figure(out / "shannon.csv", out / "shannon_entropy.csv", tmp_path / "fig.png")
     assert (tmp_path / "fig.png").stat().st_size > 1000
