@@ -650,11 +650,15 @@ def test_shannon_steps_end_to_end(tmp_path):
     assert len(H) == 2 * 8 and len(E) == 2 and len(T) == 2 * 4
     assert set(H["m"]) == {5000} and np.all(H["m_eff"] <= 5000)
     assert np.all(H["H"] <= H["ln_m_eff"] + 0.1)
-    # s is the increment at s_n; s_sys the largest deviation of the other readings.
+    # s is the increment at s_n; s_sys the largest deviation of the other readings of the
+    # sys_factors (default: face cut and network; the N-capped deterministic rule is
+    # reported but left out).
+    assert list(T[T["mu"] == 0.0]["factor"].fillna("")) == ["", "face_cut", "network", "rule"]
+    assert list(T[T["mu"] == 0.0]["in_s_sys"]) == [False, True, True, False]
     for _, row in E.iterrows():
         h = H[H["mu"] == row["mu"]].set_index("n")["H"]
         assert row["s"] == pytest.approx(h[6] - h[5])
-        alt = T[(T["mu"] == row["mu"]) & ~T["primary"].astype(bool)]["s"].dropna()
+        alt = T[(T["mu"] == row["mu"]) & T["in_s_sys"].astype(bool)]["s"].dropna()
         assert row["s_sys"] == pytest.approx(np.max(np.abs(alt - row["s"])))
     # Step outputs are deterministic.
     again = tmp_path / "again.csv"
@@ -704,5 +708,13 @@ def test_shannon_step_on_the_tiny_real_packing(tmp_path):
     row = E.iloc[0]
     assert row["s"] == pytest.approx(prim.loc[7, "H"] - prim.loc[6, "H"])
     assert 0.3 < row["s"] < 3 and row["s_err"] > 0 and row["s_sys"] > 0
+    assert row["s_sys"] == pytest.approx(np.max(np.abs(E["s"].iloc[1:3] - row["s"])))
+    # With the rule among sys_factors the deterministic reading enters s_sys too.
+    cfg_all = shannon_config(**{**cfg, "sys_factors": ["face_cut", "network", "rule"]})
+    shannon(**packing_paths(folder), H=tmp_path / "H2.csv", entropy=tmp_path / "e2.csv",
+            config=cfg_all)  # fmt: skip
+    E2 = pd.read_csv(tmp_path / "e2.csv")
+    pd.testing.assert_series_equal(E2["s"], E["s"])
+    assert E2["s_sys"].iloc[0] == pytest.approx(np.max(np.abs(E["s"].iloc[1:] - row["s"])))
     win = H[H["primary"] & H["in_window"]]
     assert np.all(win["H_plugin"] <= win["ln_m_eff"] - 2.0)

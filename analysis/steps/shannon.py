@@ -15,11 +15,15 @@ far larger than their statistical error).
 
 Writes ``H.csv`` (one row per reading per n) and ``entropy.csv`` (one row per reading). The
 primary row carries ``s_sys = max |s(reading) - s(primary)|`` over the alternative readings
-with a finite s (NaN if there is none): the systematic error of s from what the paper
-leaves open. With the ``fixed`` estimator, an alternative reading whose window ends below
-``s_n`` (the contact network and the deterministic rule resolve fewer sizes) gives its
-increment at its own largest resolved size instead (``s_n_used``), so that every reading
-contributes.
+with a finite s whose changed factor is in ``sys_factors`` (``in_s_sys``; NaN if there is
+none): the systematic error of s from what the paper leaves open. The other readings are
+computed and reported all the same. The schema's default leaves the rule out of s_sys: the
+deterministic rule's s is capped by N (m_eff <= N; 0.50 at N = 10^4, 0.87-0.95 at
+N = 2000, docs/shannon_convergence.md), so it is a known artefact, not a reading of the
+paper, and an s_sys built on it would depend on N. With the ``fixed`` estimator, an
+alternative reading whose window ends below ``s_n`` (the contact network and the
+deterministic rule resolve fewer sizes) gives its increment at its own largest resolved
+size instead (``s_n_used``), so that every reading contributes.
 
 Why this primary: the random-point rule is Vink & Barkema's sampling and the only rule
 whose distinct clusters are not capped by N (``analysis.shannon``); the Voronoi network is
@@ -65,7 +69,16 @@ log = logging.getLogger(__name__)
 __all__ = ["shannon", "shannon_tables", "shannon_figure", "readings"]
 
 #: What identifies a reading (columns of both per-packing tables).
-READING_COLUMNS = ["reading", "rule", "network", "min_face_area", "primary", "mean_degree"]
+READING_COLUMNS = [
+    "reading",
+    "rule",
+    "network",
+    "min_face_area",
+    "factor",
+    "primary",
+    "in_s_sys",
+    "mean_degree",
+]
 H_COLUMNS = [
     *READING_COLUMNS,
     "n",
@@ -106,23 +119,24 @@ OTHER_NETWORK = {"voronoi": "contact", "contact": "voronoi"}
 def readings(config: dict) -> list[dict]:
     """The readings of one `shannon` config: the primary first, then one-factor changes.
 
-    Each is ``{name, rule, network, min_face_area}`` (min_face_area NaN on the contact
-    network).
+    Each is ``{name, rule, network, min_face_area, factor}`` (min_face_area NaN on the
+    contact network; factor: the one changed, '' for the primary, else face_cut, network or
+    rule).
     """
     cuts = [float(a) for a in config["min_face_area"]]
     rule, net = config["rule"], config["network"]
 
-    def reading(rule, net, cut):
+    def reading(rule, net, cut, factor):
         cut = cut if net == "voronoi" else float("nan")
         name = f"{rule}/{net}" + (f"/cut{cut:g}" if net == "voronoi" else "")
-        return dict(name=name, rule=rule, network=net, min_face_area=cut)
+        return dict(name=name, rule=rule, network=net, min_face_area=cut, factor=factor)
 
-    out = [reading(rule, net, cuts[0])]
+    out = [reading(rule, net, cuts[0], "")]
     if config["systematics"]:
         if net == "voronoi":
-            out += [reading(rule, net, c) for c in cuts[1:]]
-        out.append(reading(rule, OTHER_NETWORK[net], cuts[0]))
-        out.append(reading(OTHER[rule], net, cuts[0]))
+            out += [reading(rule, net, c, "face_cut") for c in cuts[1:]]
+        out.append(reading(rule, OTHER_NETWORK[net], cuts[0], "network"))
+        out.append(reading(OTHER[rule], net, cuts[0], "rule"))
     return out
 
 
@@ -233,7 +247,9 @@ def shannon(dump, contacts, summary, H, entropy, config: dict) -> None:
             rule=rd["rule"],
             network=rd["network"],
             min_face_area=rd["min_face_area"],
+            factor=rd["factor"],
             primary=k == 0,
+            in_s_sys=k > 0 and rd["factor"] in config["sys_factors"],
             mean_degree=mean_degree,
         )
         for j in range(len(res.n)):
@@ -274,7 +290,7 @@ def shannon(dump, contacts, summary, H, entropy, config: dict) -> None:
                 reason=res.reason,
             )
         )
-    alt = np.array([r["s"] for r in e_rows[1:]], dtype=float)
+    alt = np.array([r["s"] for r in e_rows if r["in_s_sys"]], dtype=float)
     alt = alt[np.isfinite(alt)]
     if len(alt) and np.isfinite(e_rows[0]["s"]):
         e_rows[0]["s_sys"] = float(np.max(np.abs(alt - e_rows[0]["s"])))

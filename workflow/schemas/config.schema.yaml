@@ -816,6 +816,19 @@ properties:
           Also compute the alternative readings (each other face cut, the other network, the
           other rule; one factor at a time) and report s_sys = max |s(reading) - s(primary)|
           in shannon_entropy.csv; all readings go to shannon_thresholds.csv.
+      sys_factors:
+        type: array
+        items:
+          type: string
+          enum: [face_cut, network, rule]
+        uniqueItems: true
+        default: [face_cut, network]
+        description: >
+          The factors whose alternative readings enter s_sys (the others are computed and
+          reported in shannon_thresholds.csv, with in_s_sys false). The default leaves out
+          the rule: the deterministic rule's s is capped by N (m_eff <= N; 0.50 at N = 10^4
+          against 0.87-0.95 at N = 2000, docs/shannon_convergence.md), an artefact rather
+          than a reading of the paper, and an s_sys from it would depend on N.
       mark_seed:
         type: boolean
         default: false
