@@ -360,10 +360,11 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "max_refine": jam["max_refinements"],
         "max_steps": jam["max_steps"],
     }
-    # The gas (lammps_inputs/gas_*.in): its keys are passed only to the packings they act
-    # on, so that the packings with the gas at rest keep the params they had before.
+    # The gas (lammps_inputs/gas_*.in) is always passed: the deck's own index default is
+    # the schema's (fluid), so leaving it out for gas = rest ran the fluid. The fluid keys
+    # go only to the packings they act on.
+    deck["gas"] = proto["gas"]
     if proto["gas"] != "rest":
-        deck["gas"] = proto["gas"]
         for key in (
             "fluid_speed",
             "fluid_time",

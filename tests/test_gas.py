@@ -89,6 +89,23 @@ def test_fluid_gas_above_freezing(tmp_path):
     assert row["gas_Q6"] == pytest.approx(gas["Q6"])
 
 
+def test_rest_gas_is_random_points(tmp_path):
+    # gas = rest must reach the deck although the deck's own default is the fluid: one
+    # configuration of random points with the overlaps removed (S(k_min) 0.2 at N = 200,
+    # where k_min d ~ 1; 0.73 at N = 10^4), not the fluid (below 0.1 in the test above),
+    # and no fluid stage in the LAMMPS log.
+    cfg = _config("rest", 0.4)
+    cfg["sweep"].update({"N": 200, "Gamma": [1e-4], "seeds": [3]})
+    cfg = validate_config(cfg)
+    assert packing_params(cfg, next(iter(state_points(cfg).values())))["deck"]["gas"] == "rest"
+    _, out, s = _run(tmp_path, cfg)
+    assert s["params"]["deck"]["gas"] == "rest"
+    assert s["gas"]["snapshots"] == 1
+    assert s["gas"]["S_kmin"] > 0.15
+    logs = "".join(p.read_text() for p in (tmp_path / "work").rglob("log.lammps*"))
+    assert "FLUID" not in logs and s["phi"] > 0.6
+
+
 def test_agitated_compression(tmp_path):
     # Thermostat at 0.3 m/s, damping time 10 t0 (far shorter than the ~1000 t0 between
     # dissipative collisions): translations and spins at k T = m v^2 per degree of freedom,
