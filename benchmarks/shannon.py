@@ -111,7 +111,9 @@ def convergence(folder, out_csv, m_max: int, n_max: int, m_readings: int, m_big:
 
     folder = Path(folder)
     p = read_packing(folder)
-    st = read_json(folder / "summary.json")
+    # phi and Z: the packing's record of rule characterise, else an older summary.json
+    record = folder.parent.parent / "characterise" / folder.name / "characterise.json"
+    st = read_json(record if record.exists() else folder / "summary.json")
     base = dict(packing=folder.name, N=p.N, phi=st["phi"], Z=st["Z"], mu=st["mu"])
     vor, area = voronoi_network(p, 0.0)
     tag = zlib.crc32(folder.name.encode())

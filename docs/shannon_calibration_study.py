@@ -1,0 +1,117 @@
+"""The error of s against the scatter of replica packings (docs/shannon_convergence.md).
+
+Usage: PYTHONPATH=. python3 docs/shannon_calibration_study.py OUT.csv PACKING_FOLDER [...]
+       PYTHONPATH=. python3 docs/shannon_calibration_study.py --summary CSV [CSV ...]
+
+For each packing (a folder results/packing/<sp>/ with final.dump and contacts.dump; phi
+and Z from results/characterise/<sp>/characterise.json, or summary.json) the primary
+reading of the schema's `shannon` defaults is run once, exactly as the `shannon` step runs
+it (same points: seed (shannon.seed, crc32(folder name), 0)), with the clusters assigned to
+a fine 12^3 grid of spatial blocks. The block counts are then merged into coarser grids
+b^3, b in {2, 3, 4, 6}, and s_err is the delete-one-block jackknife error on each grid: the
+same s, only its error depends on b. Writes one row per packing and b:
+``sp, phi, Z, N, b, s, s_err``.
+"""
+
+import json
+import sys
+import zlib
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from analysis import shannon as core
+from analysis.campaign import load_schema
+from analysis.graph import as_simple_pairs
+from analysis.io import read_packing_files
+from analysis.steps.shannon import estimator_options
+from analysis.voronoi import voronoi_network
+
+FINE = 12
+COARSE = (2, 3, 4, 6)
+
+
+def coarsen(census: core.Census, fine: int, b: int) -> core.Census:
+    """The census with its fine^3 blocks merged into b^3 blocks (fine divisible by b)."""
+    f = fine // b
+    out = []
+    for bc in census.block_counts:
+        cx, rest = np.divmod(bc[0], fine * fine)
+        cy, cz = np.divmod(rest, fine)
+        new = ((cx // f) * b + cy // f) * b + cz // f
+        key = (new.astype(np.int64) << 40) | bc[1]
+        uk, inv = np.unique(key, return_inverse=True)
+        cnt = np.bincount(inv.reshape(-1), weights=bc[2]).astype(np.int64)
+        blk, cid = np.divmod(uk, np.int64(1) << 40)
+        out.append(np.stack([blk, cid, cnt]))
+    return replace(census, n_blocks=b**3, block_counts=out)
+
+
+def study(folder: Path, cfg: dict) -> list[dict]:
+    packing = read_packing_files(folder / "final.dump", folder / "contacts.dump")
+    record = folder.parent.parent / "characterise" / folder.name / "characterise.json"
+    summary = json.loads((record if record.exists() else folder / "summary.json").read_text())
+    pairs, _ = voronoi_network(packing, 0.0)
+    pairs = as_simple_pairs(pairs, packing.N)
+    rng = np.random.default_rng([cfg["seed"], zlib.crc32(folder.name.encode()), 0])
+    n_values = np.arange(cfg["n_min"], cfg["n_max"] + 1)
+    census = core.census_random_point(
+        pairs, packing.positions, packing.box_length, n_values, cfg["m"], rng,
+        mark_seed=cfg["mark_seed"], blocks_per_side=FINE,
+    )  # fmt: skip
+    rows = []
+    for b in COARSE:
+        res = core.entropy_from_census(coarsen(census, FINE, b), **estimator_options(cfg))
+        rows.append(
+            dict(
+                sp=folder.name,
+                phi=summary["phi"],
+                Z=summary["Z"],
+                N=packing.N,
+                b=b,
+                s=res.s,
+                s_err=res.s_err,
+            )  # fmt: skip
+        )
+        print(rows[-1], flush=True)
+    return rows
+
+
+def summary(table: pd.DataFrame) -> pd.DataFrame:
+    """Per grid b: the replica scatter of s against the reported s_err, raw and about s(phi).
+
+    sd = std(s, ddof=1); rms_err = sqrt(mean s_err^2); ratio = sd / rms_err. The linear
+    fit s = a + c (phi - <phi>) (least squares) gives slope c +- its error, the residual
+    scatter resid_sd = sqrt(sum r^2 / (k - 2)) and resid_ratio = resid_sd / rms_err.
+    """
+    rows = []
+    for b, g in table.groupby("b"):
+        s, e, phi = g["s"].to_numpy(), g["s_err"].to_numpy(), g["phi"].to_numpy()
+        k, x = len(s), phi - phi.mean()
+        c = (x * (s - s.mean())).sum() / (x * x).sum()
+        r = s - s.mean() - c * x
+        resid_sd = np.sqrt((r * r).sum() / (k - 2))
+        rms = np.sqrt((e * e).mean())
+        rows.append(dict(b=b, replicas=k, s_mean=s.mean(), sd=s.std(ddof=1), rms_err=rms,
+                         ratio=s.std(ddof=1) / rms, slope=c,
+                         slope_err=resid_sd / np.sqrt((x * x).sum()), resid_sd=resid_sd,
+                         resid_ratio=resid_sd / rms))  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def main() -> None:
+    if sys.argv[1] == "--summary":
+        table = pd.concat([pd.read_csv(p) for p in sys.argv[2:]], ignore_index=True)
+        print(summary(table).to_markdown(index=False, floatfmt=".4g"))
+        return
+    out, folders = sys.argv[1], [Path(p) for p in sys.argv[2:]]
+    props = load_schema()["properties"]["shannon"]["properties"]
+    cfg = {k: v["default"] for k, v in props.items() if "default" in v}
+    rows = [r for f in folders for r in study(f, cfg)]
+    pd.DataFrame(rows).to_csv(out, index=False, float_format="%.10g")
+
+
+if __name__ == "__main__":
+    main()
