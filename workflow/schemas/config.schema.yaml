@@ -890,10 +890,15 @@ properties:
         type: integer
         minimum: 1
         maximum: 10
-        default: 3
+        default: 2
         description: >
           Jackknife errors (H_err, dH_err, s_err): the box is cut into b^3 blocks and each
           is left out in turn (clusters assigned by their point or seed). 1: no errors.
+          Default 2, the largest blocks (L/2, 6.8 d at N = 3000): neighbouring blocks share
+          structure across their faces, so smaller blocks give smaller errors: on 12
+          replicas (mu = 0, N = 3000) the replica scatter of s is 1.37, 1.49, 1.54, 1.64
+          times the rms s_err at b = 2, 3, 4, 6 (docs/shannon_convergence.md). With 8
+          blocks one packing's error is itself known to about +-27 %.
       seed:
         type: integer
         minimum: 0
