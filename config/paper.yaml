@@ -14,6 +14,10 @@ jamming:
   max_steps: 100000000
 protocol:
   checkpoint_every: 100000
+  # dt = 1.0 t0: at N = 10^4 (mu = inf, Gamma = 1e-5, phi_i = 0.4, 2 seeds each) phi, Z and
+  # the gas's S_kmin lie within the seed scatter of dt = 0.5 t0, with 0.55 of the MD steps
+  # (docs/protocol_study.md, "Timestep"); 1.5 t0 loses atoms.
+  timestep: 1.0
 lammps:
   mpiexec: srun
   mpi_ranks: 4

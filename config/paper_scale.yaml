@@ -2,7 +2,7 @@
 #   python3 -m snakemake --cores 2 --configfile config/paper_scale.yaml
 # 5 mu x 3 Gamma x 3 phi_i at seed 1 (45 packings), plus seeds 2 and 3 at Gamma = 1e-5,
 # phi_i = 0.4 for every mu (10 more): 55 packings, every stage. The protocol is the
-# schema's default (fluid gas, restitution 0.3, dt = 0.5 t0; docs/protocol_study.md).
+# schema's default (fluid gas, restitution 0.3; docs/protocol_study.md) with dt = 1.0 t0.
 # Put results_dir outside the work tree (e.g. --config results_dir=$HOME/results/paper_scale)
 # so that an interrupted campaign can be resumed by a later run. Cost: BENCHMARKS.md.
 sweep:
@@ -18,6 +18,10 @@ jamming:
   max_steps: 100000000
 protocol:
   checkpoint_every: 100000
+  # dt = 1.0 t0: at N = 10^4 (mu = inf, Gamma = 1e-5, phi_i = 0.4, 2 seeds each) phi, Z and
+  # the gas's S_kmin lie within the seed scatter of dt = 0.5 t0, with 0.55 of the MD steps
+  # (docs/protocol_study.md, "Timestep"); 1.5 t0 loses atoms.
+  timestep: 1.0
 lammps:
   runtime_minutes: 600
   mem_mb: 4000
