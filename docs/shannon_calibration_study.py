@@ -37,15 +37,13 @@ def coarsen(census: core.Census, fine: int, b: int) -> core.Census:
     """The census with its fine^3 blocks merged into b^3 blocks (fine divisible by b)."""
     f = fine // b
     out = []
-    for bc in census.block_counts:
+    for total, bc in zip(census.counts, census.block_counts, strict=True):
         cx, rest = np.divmod(bc[0], fine * fine)
         cy, cz = np.divmod(rest, fine)
         new = ((cx // f) * b + cy // f) * b + cz // f
-        key = (new.astype(np.int64) << 40) | bc[1]
-        uk, inv = np.unique(key, return_inverse=True)
-        cnt = np.bincount(inv.reshape(-1), weights=bc[2]).astype(np.int64)
-        blk, cid = np.divmod(uk, np.int64(1) << 40)
-        out.append(np.stack([blk, cid, cnt]))
+        # the census's own reduction of (block << 40 | class, count) rows
+        _, merged = core._reduce_block_counts([(new << 40 | bc[1], bc[2])], len(total))
+        out.append(merged)
     return replace(census, n_blocks=b**3, block_counts=out)
 
 
