@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from analysis import shannon as core
-from analysis.campaign import load_schema
+from analysis.campaign import validate_config
 from analysis.graph import as_simple_pairs
 from analysis.io import read_packing_files
 from analysis.steps.shannon import estimator_options
@@ -105,8 +105,7 @@ def main() -> None:
         print(summary(table).to_markdown(index=False, floatfmt=".4g"))
         return
     out, folders = sys.argv[1], [Path(p) for p in sys.argv[2:]]
-    props = load_schema()["properties"]["shannon"]["properties"]
-    cfg = {k: v["default"] for k, v in props.items() if "default" in v}
+    cfg = validate_config({})["shannon"]  # the schema's defaults, as the workflow gets them
     rows = [r for f in folders for r in study(f, cfg)]
     pd.DataFrame(rows).to_csv(out, index=False, float_format="%.10g")
 
