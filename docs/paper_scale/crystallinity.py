@@ -1,0 +1,79 @@
+"""Crystal-like grains in a campaign's packings: why the dense gases jam above RCP.
+
+    python3 docs/paper_scale/crystallinity.py RESULTS_DIR > docs/paper_scale/crystallinity.md
+
+For every finished packing of RESULTS_DIR (packing/<sp>/final.dump): the fraction of
+solid-like grains and the size of the largest crystallite, from freud's
+``order.SolidLiquid`` (ten Wolde-Frenkel: l = 6 bonds between the 12 nearest neighbours with
+normalised q6 . q6* > 0.7 are "crystalline"; a grain with >= 7 such bonds is solid-like;
+crystallites are clusters of solid-like grains joined by crystalline bonds), next to phi
+and the global Q6 of rule homogeneity. This is a study script beside the workflow, not a
+step; positions are scaled by the mean spacing as in ``analysis.structure.q6_global``
+(freud holds them in float32).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import freud
+import numpy as np
+import pandas as pd
+
+from analysis.io import read_packing
+
+Q_THRESHOLD = 0.7
+SOLID_BONDS = 7
+NEIGHBOURS = 12
+
+
+def solid_like(positions: np.ndarray, box_length: np.ndarray) -> tuple[float, int]:
+    """(fraction of solid-like grains, grains in the largest crystallite) of one packing."""
+    L = np.asarray(box_length, dtype=float)
+    a = float((np.prod(L) / len(positions)) ** (1.0 / 3.0))
+    box = freud.box.Box(*(L / a))
+    pts = box.wrap(positions / a - (L / a) / 2)
+    sl = freud.order.SolidLiquid(
+        l=6, q_threshold=Q_THRESHOLD, solid_threshold=SOLID_BONDS, normalize_q=True
+    )
+    sl.compute((box, pts), neighbors={"num_neighbors": NEIGHBOURS, "exclude_ii": True})
+    solid = np.asarray(sl.num_connections) >= SOLID_BONDS
+    return float(solid.mean()), int(sl.largest_cluster_size) if solid.any() else 0
+
+
+def main(results_dir: str) -> None:
+    root = Path(results_dir)
+    rows = []
+    for folder in sorted((root / "packing").iterdir()):
+        if not (folder / "summary.json").exists():
+            continue
+        pk = read_packing(folder)
+        frac, largest = solid_like(pk.positions, pk.box_length)
+        row = {"id": folder.name, "solid_fraction": frac, "largest_crystallite": largest}
+        for step, keys in (("characterise", ("phi", "Z")), ("homogeneity", ("Q6",))):
+            path = root / step / folder.name / f"{step}.json"
+            if path.exists():
+                data = json.loads(path.read_text())
+                row.update({k: data.get(k) for k in keys})
+        rows.append(row)
+    df = pd.DataFrame(rows)
+    df["phi_i"] = df.id.str.extract(r"phii([0-9.]+)_").astype(float)
+    df["mu"] = df.id.str.extract(r"^mu([0-9.inf]+)_")
+    cols = ["id", "phi", "Z", "Q6", "solid_fraction", "largest_crystallite"]
+    print(f"# Solid-like grains in {root.name} ({len(df)} packings)\n")
+    print(__doc__.split("\n\n")[2].replace("\n", " ") + "\n")
+    print("| phi_i | packings | solid-like fraction (min-max) | largest crystallite (max) |")
+    print("|---|---|---|---|")
+    for phi_i, g in df.groupby("phi_i"):
+        print(
+            f"| {phi_i:g} | {len(g)} | {100 * g.solid_fraction.min():.2f}-"
+            f"{100 * g.solid_fraction.max():.2f} % | {g.largest_crystallite.max()} |"
+        )
+    print()
+    print(df.sort_values(["phi_i", "mu"])[cols].to_markdown(index=False, floatfmt=".4g"))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: python3 docs/paper_scale/crystallinity.py RESULTS_DIR")
+    main(sys.argv[1])

@@ -1,0 +1,246 @@
+"""The physics table of issue 12, read from a finished campaign's tables.
+
+    python3 docs/paper_scale/physics.py RESULTS_DIR > docs/paper_scale/physics.md
+
+RESULTS_DIR is the campaign's results_dir (it reads tables/packings.csv, rlp.csv,
+equation_of_state.csv and fluctuation_density.csv). Each criterion of the issue's
+"Physics to show" is one section: the measured numbers, the issue's target, and whether it
+is met. Nothing here is fitted or cut after the fact: the targets are the issue's, and the
+collapse test uses the workflow's own sigma2 fit (analysis.eos.fit_sigma2_model).
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from analysis.eos import fit_sigma2_model
+
+PHI_RCP_LINE_END = 0.634  # the issue's dense end of every Z line
+PAPER_PHI_RLP = 0.55
+
+
+def _mu_label(mu: float) -> str:
+    return "inf" if np.isinf(mu) else f"{mu:g}"
+
+
+def _yes(ok: bool) -> str:
+    return "**yes**" if ok else "**no**"
+
+
+def gas_section(pk: pd.DataFrame) -> list[str]:
+    rows = pk[(pk.phi_i == 0.4) & (pk.gas == "fluid")]
+    rel = rows.gas_S_kmin / 0.04 - 1.0
+    ok = bool((rel.abs() <= 0.3).all()) and len(rows) > 0
+    seeds = rows.drop_duplicates("seed").sort_values("seed")
+    out = [
+        "## 1. The fluid gas at phi_i = 0.4: S_kmin within 30 % of 0.04",
+        "",
+        "| seed | gas S_kmin | sd over snapshots | gas Q6 | snapshots | off 0.04 by |",
+        "|---|---|---|---|---|---|",
+    ]
+    for _, r in seeds.iterrows():
+        out.append(
+            f"| {r.seed} | {r.gas_S_kmin:.4f} | {r.gas_S_kmin_sd:.4f} | {r.gas_Q6:.4f} "
+            f"| {r.gas_snapshots} | {100 * (r.gas_S_kmin / 0.04 - 1):+.0f} % |"
+        )
+    out += ["", f"Met: {_yes(ok)} ({len(rows)} packings from {len(seeds)} gases).", ""]
+    return out
+
+
+def plateau_section(pk: pd.DataFrame) -> list[str]:
+    p = pk.plateau.to_numpy()
+    frac = float(np.mean(p <= 1.15))
+    qs = np.quantile(p, [0.0, 0.25, 0.5, 0.75, 1.0])
+    out = [
+        "## 2. The plateau var(W_n)/n at n = N/10 over n = N/100",
+        "",
+        f"All {len(p)} packings: {100 * frac:.0f} % at <= 1.15 (target >= 90 %); "
+        f"min {qs[0]:.2f}, quartiles {qs[1]:.2f} / {qs[2]:.2f} / {qs[3]:.2f}, max {qs[4]:.2f}.",
+        "",
+        "| mu | packings | at <= 1.15 | median | loosest packing (Gamma, phi_i, seed) | its phi "
+        "| its plateau |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    loosest_ok = True
+    for mu, g in pk.groupby("mu"):
+        lo = g.loc[g.phi.idxmin()]
+        loosest_ok &= bool(lo.plateau <= 1.15)
+        out.append(
+            f"| {_mu_label(mu)} | {len(g)} | {int((g.plateau <= 1.15).sum())} "
+            f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
+            f"| {lo.phi:.4f} | {lo.plateau:.2f} |"
+        )
+    above = pk[pk.plateau > 1.15].sort_values("plateau", ascending=False)
+    out += [
+        "",
+        f"Met: {_yes(frac >= 0.9 and loosest_ok)} (>= 90 %: {_yes(frac >= 0.9)}; "
+        f"loosest packing of every mu at <= 1.15: {_yes(loosest_ok)}).",
+        "",
+    ]
+    if len(above):
+        out += ["Packings above 1.15:", ""]
+        out += [
+            f"- {r.id}: plateau {r.plateau:.2f}, phi {r.phi:.4f}, S_kmin {r.S_kmin:.4f}, "
+            f"Q6 {r.Q6:.3f}"
+            for _, r in above.iterrows()
+        ]
+        out.append("")
+    return out
+
+
+def mu0_section(pk: pd.DataFrame) -> list[str]:
+    g = pk[pk.mu == 0].sort_values(["phi_i", "Gamma", "seed"])
+    out = [
+        "## 3. mu = 0: phi in [0.634, 0.642] and Z in [5.9, 6.1] for every Gamma and phi_i",
+        "",
+        "| Gamma | phi_i | seed | phi | Z | Q6 | S_kmin | phi in range | Z in range |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for _, r in g.iterrows():
+        out.append(
+            f"| {r.Gamma:g} | {r.phi_i:g} | {r.seed} | {r.phi:.4f} | {r.Z:.3f} | {r.Q6:.3f} "
+            f"| {r.S_kmin:.4f} | {'yes' if 0.634 <= r.phi <= 0.642 else 'no'} "
+            f"| {'yes' if 5.9 <= r.Z <= 6.1 else 'no'} |"
+        )
+    ok_phi = bool(g.phi.between(0.634, 0.642).all())
+    ok_z = bool(g.Z.between(5.9, 6.1).all())
+    out += ["", f"Met: phi {_yes(ok_phi)}, Z {_yes(ok_z)} ({len(g)} packings).", ""]
+    return out
+
+
+def rlp_section(rlp: pd.DataFrame) -> list[str]:
+    out = [
+        "## 4. phi_RLP(Gamma -> 0), rlp.csv, against the paper's 0.55 at mu = inf",
+        "",
+        "| mu | Z | phi_RLP | stat | sys | packings | Gamma_min | method |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for _, r in rlp.iterrows():
+        out.append(
+            f"| {_mu_label(r.mu)} | {r.Z:.3f} | {r.phi_rlp:.4f} | {r.phi_rlp_err:.4f} "
+            f"| {r.phi_rlp_sys:.4f} | {r.n_packings} | {r.Gamma_min:g} | {r.method} |"
+        )
+    inf = rlp[np.isinf(rlp.mu)]
+    if len(inf):
+        r = inf.iloc[0]
+        err = float(np.hypot(np.nan_to_num(r.phi_rlp_err), np.nan_to_num(r.phi_rlp_sys)))
+        dev = r.phi_rlp - PAPER_PHI_RLP
+        out += [
+            "",
+            f"mu = inf: phi_RLP = {r.phi_rlp:.4f} +- {err:.4f} (stat and sys in quadrature), "
+            f"{dev:+.4f} from 0.55, {dev / err:.1f} sigma.",
+        ]
+    out.append("")
+    return out
+
+
+def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list[str]:
+    out = [
+        "## 5. Every frictional Z line spans >= 80 % of [phi_RLP(Z), 0.634] with packings",
+        "",
+        "phi_RLP(Z) is rlp.csv's extrapolation; the span is the part of [phi_RLP, 0.634] "
+        "between the line's loosest and densest measured packing. X at the line's loosest "
+        "phi is read from equation_of_state.csv.",
+        "",
+        "| mu | Z | phi_RLP | loosest phi | densest phi | span | X at loosest phi | met |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    all_ok = True
+    for mu, g in pk[pk.mu > 0].groupby("mu"):
+        r = rlp[rlp.mu == mu]
+        if not len(r):
+            out.append(f"| {_mu_label(mu)} | | no rlp fit | | | | | no |")
+            all_ok = False
+            continue
+        phi_rlp = float(r.phi_rlp.iloc[0])
+        lo, hi = g.phi.min(), g.phi.max()
+        covered = max(0.0, min(hi, PHI_RCP_LINE_END) - max(lo, phi_rlp))
+        span = covered / (PHI_RCP_LINE_END - phi_rlp)
+        line = eos[eos.mu == mu].sort_values("phi")
+        x_lo = float(line.X.iloc[0]) if len(line) else float("nan")
+        ok = span >= 0.8 and np.isinf(x_lo)
+        all_ok &= ok
+        out.append(
+            f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | {phi_rlp:.4f} | {lo:.4f} | {hi:.4f} "
+            f"| {100 * span:.0f} % | {x_lo:g} at {line.phi.iloc[0]:.4f} | {'yes' if ok else 'no'} |"
+        )
+    out += ["", f"Met: {_yes(all_ok)}.", ""]
+    return out
+
+
+def collapse_section(fd: pd.DataFrame, degree: int) -> list[str]:
+    ok = fd[np.isfinite(fd.sigma2) & (fd.sigma2 > 0) & (fd.sigma2_err > 0)]
+    mus = np.sort(ok.mu.unique())
+    line = np.searchsorted(mus, ok.mu.to_numpy())
+    args = (ok.phi.to_numpy(), ok.sigma2.to_numpy(), ok.sigma2_err.to_numpy(), line)
+    one = fit_sigma2_model(*args, model="collapse", degree=degree)[0]
+    per = fit_sigma2_model(*args, model="per_line", degree=degree)
+    chi2_per = sum(f.chi2 for f in per)
+    dof_per = sum(f.dof for f in per)
+    d_chi2 = one.chi2 - chi2_per
+    d_dof = one.dof - dof_per
+    p = float(stats.chi2.sf(d_chi2, d_dof)) if d_dof > 0 else float("nan")
+    out = [
+        "## 6. Fig. 1b: do the fluctuation densities collapse onto one curve?",
+        "",
+        f"{len(ok)} packings (of {len(fd)}) with a fluctuation density, {len(mus)} Z lines, "
+        f"ln sigma2 = polynomial of degree {degree} in phi (the workflow's sigma2 fit).",
+        "",
+        "| model | chi2 | dof | chi2/dof |",
+        "|---|---|---|---|",
+        f"| one curve for all Z (collapse) | {one.chi2:.1f} | {one.dof} | {one.chi2_dof:.2f} |",
+        f"| one curve per Z line | {chi2_per:.1f} | {dof_per} "
+        f"| {chi2_per / dof_per if dof_per else float('nan'):.2f} |",
+        "",
+        f"Separate lines improve chi2 by {d_chi2:.1f} for {d_dof} more parameters "
+        f"(p = {p:.2g} that one curve is enough).",
+        "",
+        "| mu | packings | mean residual of ln sigma2 from the one curve | its error |",
+        "|---|---|---|---|",
+    ]
+    y = np.log(ok.sigma2.to_numpy())
+    sd = ok.sigma2_err.to_numpy() / ok.sigma2.to_numpy()
+    res = y - np.log(one(ok.phi.to_numpy()))
+    for k, mu in enumerate(mus):
+        m = line == k
+        w = 1 / sd[m] ** 2
+        out.append(
+            f"| {_mu_label(mu)} | {int(m.sum())} | {np.sum(w * res[m]) / np.sum(w):+.3f} "
+            f"| {1 / np.sqrt(np.sum(w)):.3f} |"
+        )
+    out.append("")
+    return out
+
+
+def main(results_dir: str) -> None:
+    tables = Path(results_dir) / "tables"
+    pk = pd.read_csv(tables / "packings.csv")
+    rlp = pd.read_csv(tables / "rlp.csv")
+    eos = pd.read_csv(tables / "equation_of_state.csv")
+    fd = pd.read_csv(tables / "fluctuation_density.csv")
+    prov = json.loads((tables / "equation_of_state.csv.provenance.json").read_text())
+    degree = int(prov["config"]["degree"])
+    lines = [
+        f"# Physics of the campaign in {Path(results_dir).name} (issue 12's list)",
+        "",
+        f"Generated by `docs/paper_scale/physics.py` from {len(pk)} packings of "
+        f"N = {', '.join(str(n) for n in sorted(pk.N.unique()))}.",
+        "",
+    ]
+    lines += gas_section(pk)
+    lines += plateau_section(pk)
+    lines += mu0_section(pk)
+    lines += rlp_section(rlp)
+    lines += span_section(pk, rlp, eos)
+    lines += collapse_section(fd, degree)
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: python3 docs/paper_scale/physics.py RESULTS_DIR")
+    main(sys.argv[1])
