@@ -58,7 +58,7 @@ def rows(label: str, results_dir: Path, mus: list[float] | None) -> list[dict]:
                 **{k: p[k] for k in COLUMNS if k in p.index},
                 "protocol": "_".join([label, *extra]),
                 "restitution": deck["e_rest"],
-                "agitate_speed": deck.get("agitate_speed") if deck["gas"] == "agitated" else None,
+                "agitate_speed": deck.get("agitate_speed") if p.gas == "agitated" else None,
                 "plateau_err": err,
                 **{f"var_n_{n}": _var_n(c, n) for n in (1, 10, 30, 100, 300)},
                 "sigma2": density["sigma2"],
