@@ -125,7 +125,9 @@ def rlp_section(rlp: pd.DataFrame) -> list[str]:
             f"| {r.phi_rlp_sys:.4f} | {r.n_packings} | {r.Gamma_min:g} | {r.method} |"
         )
     inf = rlp[np.isinf(rlp.mu)]
-    if len(inf):
+    if len(inf) and not np.isfinite(inf.phi_rlp.iloc[0]):
+        out += ["", f"mu = inf: no phi_RLP ({inf.method.iloc[0]})."]
+    elif len(inf):
         r = inf.iloc[0]
         err = float(np.hypot(np.nan_to_num(r.phi_rlp_err), np.nan_to_num(r.phi_rlp_sys)))
         dev = r.phi_rlp - PAPER_PHI_RLP
@@ -158,6 +160,13 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
             continue
         phi_rlp = float(r.phi_rlp.iloc[0])
         lo, hi = g.phi.min(), g.phi.max()
+        if not np.isfinite(phi_rlp):
+            out.append(
+                f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | no rlp fit | {lo:.4f} | {hi:.4f} "
+                "| | | no |"
+            )
+            all_ok = False
+            continue
         covered = max(0.0, min(hi, PHI_RCP_LINE_END) - max(lo, phi_rlp))
         span = covered / (PHI_RCP_LINE_END - phi_rlp)
         line = eos[eos.mu == mu].sort_values("phi")
