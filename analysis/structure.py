@@ -106,6 +106,22 @@ def s_kmin(positions, box_length, k_max_units: float = 3.0) -> float:
     return float(np.mean(structure_factor_small_k(positions, box_length, k_max_units)[1]))
 
 
+def freud_system(positions, box_length) -> tuple[freud.box.Box, np.ndarray, float]:
+    """(box, points, a): a periodic packing in freud's units of the mean spacing.
+
+    a = (V/N)^(1/3), the box is L/a and the points r/a wrapped into it (shape (N, 3),
+    float). freud holds positions in float32, so SI lengths of 1e-4 m would otherwise lose
+    precision in its cell lists; lengths passed to freud (r_max) must be divided by a.
+    """
+    r = np.asarray(positions, dtype=float)
+    L = np.asarray(box_length, dtype=float).reshape(3)
+    if r.ndim != 2 or r.shape[1] != 3 or len(r) < 2:
+        raise ValueError(f"positions must have shape (N, 3) with N >= 2, got {r.shape}")
+    a = float((np.prod(L) / len(r)) ** (1.0 / 3.0))
+    box = freud.box.Box(*(L / a))
+    return box, box.wrap(r / a - (L / a) / 2), a
+
+
 def q6_global(positions, box_length, r_max: float | None = None, num_neighbors: int = 12) -> float:
     """Global Steinhardt Q6 (freud ``Steinhardt(6).order``, see the module docstring).
 
@@ -114,13 +130,7 @@ def q6_global(positions, box_length, r_max: float | None = None, num_neighbors: 
     the mean spacing (V/N)^(1/3) before they reach freud, which holds them in float32
     (SI lengths of 1e-4 m would otherwise lose precision in its cell lists).
     """
-    r = np.asarray(positions, dtype=float)
-    L = np.asarray(box_length, dtype=float).reshape(3)
-    if r.ndim != 2 or r.shape[1] != 3 or len(r) < 2:
-        raise ValueError(f"positions must have shape (N, 3) with N >= 2, got {r.shape}")
-    a = float((np.prod(L) / len(r)) ** (1.0 / 3.0))
-    box = freud.box.Box(*(L / a))
-    pts = box.wrap(r / a - (L / a) / 2)
+    box, pts, a = freud_system(positions, box_length)
     query = (
         {"r_max": r_max / a, "exclude_ii": True}
         if r_max is not None

@@ -8,8 +8,8 @@ solid-like grains and the size of the largest crystallite, from freud's
 normalised q6 . q6* > 0.7 are "crystalline"; a grain with >= 7 such bonds is solid-like;
 crystallites are clusters of solid-like grains joined by crystalline bonds), next to phi
 and the global Q6 of rule homogeneity. This is a study script beside the workflow, not a
-step; positions are scaled by the mean spacing as in ``analysis.structure.q6_global``
-(freud holds them in float32).
+step; positions reach freud in units of the mean spacing
+(``analysis.structure.freud_system``, as for the Q6 of rule homogeneity).
 """
 
 import json
@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.io import read_packing
+from analysis.structure import freud_system
 
 Q_THRESHOLD = 0.7
 SOLID_BONDS = 7
@@ -29,10 +30,7 @@ NEIGHBOURS = 12
 
 def solid_like(positions: np.ndarray, box_length: np.ndarray) -> tuple[float, int]:
     """(fraction of solid-like grains, grains in the largest crystallite) of one packing."""
-    L = np.asarray(box_length, dtype=float)
-    a = float((np.prod(L) / len(positions)) ** (1.0 / 3.0))
-    box = freud.box.Box(*(L / a))
-    pts = box.wrap(positions / a - (L / a) / 2)
+    box, pts, _ = freud_system(positions, box_length)
     sl = freud.order.SolidLiquid(
         l=6, q_threshold=Q_THRESHOLD, solid_threshold=SOLID_BONDS, normalize_q=True
     )
