@@ -6,8 +6,8 @@ For every packing of each RESULTS_DIR that has been through rules packings_table
 fluctuations (tables/packings.csv, fluctuations/<sp>/clusters.csv and density.json) it
 prints one csv row in the columns of docs/protocol_study.csv (to stdout) and the same row
 as a markdown table line (to stderr). The protocol label is LABEL, with the state point's
-departures from mu = inf, Gamma = 1e-5, phi_i = 0.4, N = 3000, seed 1 appended; the gas and
-restitution are read from the packing's own summary.json. var/n is var(W_n)/n of the
+departures from mu = inf, Gamma = 1e-5, phi_i = 0.4, N = 3000, seed 1 appended; the restitution
+is read from the packing's own summary.json. var/n is var(W_n)/n of the
 contact-network clusters at n = 1, 10, 30, 100, 300; plateau_err combines the jackknife
 errors of var(W_n) at n = N/10 and N/100 as if independent (an upper bound, as in the
 study). --mu keeps only the packings of the given friction(s).
@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from analysis.io import read_summary
 
 COLUMNS = [
     "protocol", "gas", "restitution", "agitate_speed", "mu", "Gamma", "N", "phi_i", "seed",
@@ -45,11 +47,10 @@ def rows(label: str, results_dir: Path, mus: list[float] | None) -> list[dict]:
             continue
         c = pd.read_csv(fl / "clusters.csv").set_index("n")
         density = json.loads((fl / "density.json").read_text())
-        deck = json.loads((results_dir / "packing" / p.id / "summary.json").read_text())
-        deck = deck["params"]["deck"]
+        deck = read_summary(results_dir / "packing" / p.id)["params"]["deck"]
+        # plateau (packings.csv) is analysis.fluctuations.plateau_ratio at these two n
         hi, lo = int(p.N) // 10, int(p.N) // 100
-        ratio = _var_n(c, hi) / _var_n(c, lo)
-        err = ratio * np.hypot(c.var_W_err[hi] / c.var_W[hi], c.var_W_err[lo] / c.var_W[lo])
+        rel = np.hypot(c.var_W_err[hi] / c.var_W[hi], c.var_W_err[lo] / c.var_W[lo])
         extra = [
             f"{k}{p[k]:g}" for k, v in REFERENCE.items() if not np.isclose(p[k], v) and p[k] != v
         ]
@@ -59,7 +60,7 @@ def rows(label: str, results_dir: Path, mus: list[float] | None) -> list[dict]:
                 "protocol": "_".join([label, *extra]),
                 "restitution": deck["e_rest"],
                 "agitate_speed": deck.get("agitate_speed") if p.gas == "agitated" else None,
-                "plateau_err": err,
+                "plateau_err": p.plateau * rel,
                 **{f"var_n_{n}": _var_n(c, n) for n in (1, 10, 30, 100, 300)},
                 "sigma2": density["sigma2"],
                 "sigma2_err": density["sigma2_err"],

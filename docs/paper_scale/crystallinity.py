@@ -20,7 +20,7 @@ import freud
 import numpy as np
 import pandas as pd
 
-from analysis.io import read_packing
+from analysis.io import read_packing, read_summary
 from analysis.structure import freud_system
 
 Q_THRESHOLD = 0.7
@@ -47,7 +47,14 @@ def main(results_dir: str) -> None:
             continue
         pk = read_packing(folder)
         frac, largest = solid_like(pk.positions, pk.box_length)
-        row = {"id": folder.name, "solid_fraction": frac, "largest_crystallite": largest}
+        summary = read_summary(folder)
+        row = {
+            "id": folder.name,
+            "mu": summary["mu"],
+            "phi_i": summary["phi_i"],
+            "solid_fraction": frac,
+            "largest_crystallite": largest,
+        }
         for step, keys in (("characterise", ("phi", "Z")), ("homogeneity", ("Q6",))):
             path = root / step / folder.name / f"{step}.json"
             if path.exists():
@@ -55,8 +62,6 @@ def main(results_dir: str) -> None:
                 row.update({k: data.get(k) for k in keys})
         rows.append(row)
     df = pd.DataFrame(rows)
-    df["phi_i"] = df.id.str.extract(r"phii([0-9.]+)_").astype(float)
-    df["mu"] = df.id.str.extract(r"^mu([0-9.inf]+)_")
     cols = ["id", "phi", "Z", "Q6", "solid_fraction", "largest_crystallite"]
     print(f"# Solid-like grains in {root.name} ({len(df)} packings)\n")
     print(__doc__.split("\n\n")[2].replace("\n", " ") + "\n")
