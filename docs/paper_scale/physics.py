@@ -19,8 +19,14 @@ from scipy import stats
 
 from analysis.eos import fit_sigma2_model
 
-PHI_RCP_LINE_END = 0.634  # the dense end of every Z line
-PAPER_PHI_RLP = 0.55
+# The targets ("Physics to show"), each named once.
+GAS_S_KMIN, GAS_S_KMIN_TOL = 0.04, 0.3  # fluid gas at phi_i = 0.4: within 30 % of 0.04
+PLATEAU_MAX, PLATEAU_FRACTION = 1.15, 0.9  # >= 90 % of packings at plateau <= 1.15
+MU0_PHI = (0.634, 0.642)  # mu = 0: phi range for every Gamma and phi_i
+MU0_Z = (5.9, 6.1)  # mu = 0: Z range
+PHI_RCP_LINE_END = 0.634  # the dense end of every Z line
+SPAN_MIN = 0.8  # a frictional Z line spans >= 80 % of [phi_RLP, 0.634]
+PAPER_PHI_RLP = 0.55  # the paper's phi_RLP, against mu = inf
 
 
 def _mu_label(mu: float) -> str:
@@ -33,8 +39,8 @@ def _yes(ok: bool) -> str:
 
 def gas_section(pk: pd.DataFrame) -> list[str]:
     rows = pk[(pk.phi_i == 0.4) & (pk.gas == "fluid")]
-    rel = rows.gas_S_kmin / 0.04 - 1.0
-    ok = bool((rel.abs() <= 0.3).all()) and len(rows) > 0
+    rel = rows.gas_S_kmin / GAS_S_KMIN - 1.0
+    ok = bool((rel.abs() <= GAS_S_KMIN_TOL).all()) and len(rows) > 0
     seeds = rows.drop_duplicates("seed").sort_values("seed")
     out = [
         "## 1. The fluid gas at phi_i = 0.4: S_kmin within 30 % of 0.04",
@@ -45,7 +51,7 @@ def gas_section(pk: pd.DataFrame) -> list[str]:
     for _, r in seeds.iterrows():
         out.append(
             f"| {r.seed} | {r.gas_S_kmin:.4f} | {r.gas_S_kmin_sd:.4f} | {r.gas_Q6:.4f} "
-            f"| {r.gas_snapshots} | {100 * (r.gas_S_kmin / 0.04 - 1):+.0f} % |"
+            f"| {r.gas_snapshots} | {100 * (r.gas_S_kmin / GAS_S_KMIN - 1):+.0f} % |"
         )
     out += ["", f"Met: {_yes(ok)} ({len(rows)} packings from {len(seeds)} gases).", ""]
     return out
@@ -53,7 +59,7 @@ def gas_section(pk: pd.DataFrame) -> list[str]:
 
 def plateau_section(pk: pd.DataFrame) -> list[str]:
     p = pk.plateau.to_numpy()
-    frac = float(np.mean(p <= 1.15))
+    frac = float(np.mean(p <= PLATEAU_MAX))
     qs = np.quantile(p, [0.0, 0.25, 0.5, 0.75, 1.0])
     out = [
         "## 2. The plateau var(W_n)/n at n = N/10 over n = N/100",
@@ -68,16 +74,17 @@ def plateau_section(pk: pd.DataFrame) -> list[str]:
     loosest_ok = True
     for mu, g in pk.groupby("mu"):
         lo = g.loc[g.phi.idxmin()]
-        loosest_ok &= bool(lo.plateau <= 1.15)
+        loosest_ok &= bool(lo.plateau <= PLATEAU_MAX)
         out.append(
-            f"| {_mu_label(mu)} | {len(g)} | {int((g.plateau <= 1.15).sum())} "
+            f"| {_mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
             f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
             f"| {lo.phi:.4f} | {lo.plateau:.2f} |"
         )
-    above = pk[pk.plateau > 1.15].sort_values("plateau", ascending=False)
+    above = pk[pk.plateau > PLATEAU_MAX].sort_values("plateau", ascending=False)
     out += [
         "",
-        f"Met: {_yes(frac >= 0.9 and loosest_ok)} (>= 90 %: {_yes(frac >= 0.9)}; "
+        f"Met: {_yes(frac >= PLATEAU_FRACTION and loosest_ok)} "
+        f"(>= 90 %: {_yes(frac >= PLATEAU_FRACTION)}; "
         f"loosest packing of every mu at <= 1.15: {_yes(loosest_ok)}).",
         "",
     ]
@@ -100,14 +107,13 @@ def mu0_section(pk: pd.DataFrame) -> list[str]:
         "| Gamma | phi_i | seed | phi | Z | Q6 | S_kmin | phi in range | Z in range |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    for _, r in g.iterrows():
+    in_phi, in_z = g.phi.between(*MU0_PHI), g.Z.between(*MU0_Z)
+    for i, r in g.iterrows():
         out.append(
             f"| {r.Gamma:g} | {r.phi_i:g} | {r.seed} | {r.phi:.4f} | {r.Z:.3f} | {r.Q6:.3f} "
-            f"| {r.S_kmin:.4f} | {'yes' if 0.634 <= r.phi <= 0.642 else 'no'} "
-            f"| {'yes' if 5.9 <= r.Z <= 6.1 else 'no'} |"
+            f"| {r.S_kmin:.4f} | {'yes' if in_phi[i] else 'no'} | {'yes' if in_z[i] else 'no'} |"
         )
-    ok_phi = bool(g.phi.between(0.634, 0.642).all())
-    ok_z = bool(g.Z.between(5.9, 6.1).all())
+    ok_phi, ok_z = bool(in_phi.all()), bool(in_z.all())
     out += ["", f"Met: phi {_yes(ok_phi)}, Z {_yes(ok_z)} ({len(g)} packings).", ""]
     return out
 
@@ -171,7 +177,7 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
         span = covered / (PHI_RCP_LINE_END - phi_rlp)
         line = eos[eos.mu == mu].sort_values("phi")
         x_lo = float(line.X.iloc[0]) if len(line) else float("nan")
-        ok = span >= 0.8 and np.isinf(x_lo)
+        ok = span >= SPAN_MIN and np.isinf(x_lo)
         all_ok &= ok
         out.append(
             f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | {phi_rlp:.4f} | {lo:.4f} | {hi:.4f} "
