@@ -126,9 +126,8 @@ def q6_global(positions, box_length, r_max: float | None = None, num_neighbors: 
     """Global Steinhardt Q6 (freud ``Steinhardt(6).order``, see the module docstring).
 
     Neighbours: all pairs closer than ``r_max`` (same unit as positions) when it is given,
-    else the ``num_neighbors`` nearest neighbours of each particle. Positions are scaled by
-    the mean spacing (V/N)^(1/3) before they reach freud, which holds them in float32
-    (SI lengths of 1e-4 m would otherwise lose precision in its cell lists).
+    else the ``num_neighbors`` nearest neighbours of each particle; positions reach freud
+    in units of the mean spacing (``freud_system``).
     """
     box, pts, a = freud_system(positions, box_length)
     query = (
