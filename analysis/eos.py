@@ -201,6 +201,79 @@ def fit_sigma2_model(
     ]
 
 
+def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> dict:
+    r"""Do the fluctuation densities of all Z lines fall on one curve (Fig. 1b, the paper)?
+
+    A nested chi-squared test of the sigma2 model (``fit_log_sigma2``): the "collapse" fit,
+    one ln sigma2 polynomial for every packing, against the "per_line" fits, one per line
+    (each line's degree capped at its distinct phi - 1, so the per-line model contains the
+    collapse one)::
+
+        Delta chi2 = chi2_collapse - sum_lines chi2_line,
+        Delta dof  = dof_collapse - sum_lines dof_line,
+        p = P(chi2_{Delta dof} >= Delta chi2)
+
+    p is the probability of a Delta chi2 this large if the densities do collapse and the
+    errors sigma2_err are right; ``collapses`` is p >= alpha.
+
+    Parameters
+    ----------
+    phi, sigma2, sigma2_err : (n,) per packing (sigma2, sigma2_err > 0, V_g^2 per particle).
+    line : (n,) integer line index of each packing (any labels; a line per distinct value).
+    degree : requested polynomial degree.
+    alpha : significance level in (0, 1).
+
+    Returns
+    -------
+    dict: ``chi2_collapse``, ``dof_collapse``, ``chi2_per_line``, ``dof_per_line``,
+    ``delta_chi2``, ``delta_dof``, ``p_value`` (NaN when Delta dof is 0: one line, or lines
+    too short to differ), ``collapses`` (None then), ``alpha``, ``n_packings``, ``n_lines``,
+    and ``lines``: per line its label, ``n`` and the weighted mean residual of ln sigma2 from
+    the collapse curve with its error 1/sqrt(sum w).
+    """
+    from scipy import stats
+
+    if not 0.0 < alpha < 1.0:
+        raise ValueError(f"alpha must be in (0, 1), got {alpha}")
+    phi, sigma2, err = (np.asarray(a, dtype=float) for a in (phi, sigma2, sigma2_err))
+    labels, index = np.unique(np.asarray(line), return_inverse=True)
+    one = fit_log_sigma2(phi, sigma2, err, degree)
+    per = fit_sigma2_model(phi, sigma2, err, index, "per_line", degree, len(labels))
+    chi2_per = float(sum(f.chi2 for f in per))
+    dof_per = int(sum(f.dof for f in per))
+    d_chi2 = max(one.chi2 - chi2_per, 0.0)  # >= 0 up to rounding: the models are nested
+    d_dof = one.dof - dof_per
+    p = float(stats.chi2.sf(d_chi2, d_dof)) if d_dof > 0 else float("nan")
+    w = (sigma2 / err) ** 2
+    res = np.log(sigma2) - np.log(one(phi))
+    rows = [
+        {
+            "line": labels[k].item(),
+            "n": int((index == k).sum()),
+            "mean_residual": float(np.sum(w[m] * res[m]) / np.sum(w[m])),
+            "mean_residual_err": float(1.0 / np.sqrt(np.sum(w[m]))),
+        }
+        for k in range(len(labels))
+        for m in [index == k]
+    ]
+    return {
+        "test": "nested chi2: one ln sigma2 polynomial for all lines against one per line",
+        "degree": int(degree),
+        "chi2_collapse": float(one.chi2),
+        "dof_collapse": int(one.dof),
+        "chi2_per_line": chi2_per,
+        "dof_per_line": dof_per,
+        "delta_chi2": float(d_chi2),
+        "delta_dof": int(d_dof),
+        "p_value": p,
+        "alpha": float(alpha),
+        "collapses": bool(p >= alpha) if np.isfinite(p) else None,
+        "n_packings": int(phi.size),
+        "n_lines": int(len(labels)),
+        "lines": rows,
+    }
+
+
 # --------------------------------------------------------------------------- integration
 def eos_grid(phi_rlp: float, phi_hi: float, phi_rcp: float, n: int) -> np.ndarray:
     """Increasing grid from phi_RLP to max(phi_hi, phi_RCP), about n nodes, phi_RCP a node.

@@ -12,12 +12,10 @@ import numpy as np
 import pandas as pd
 
 from analysis.campaign import load_schema
-from analysis.steps.equation_of_state import compute_equation_of_state
+from analysis.steps.equation_of_state import STEP_KEYS, compute_equation_of_state
 
 PROPS = load_schema()["properties"]["equation_of_state"]["properties"]
-KEYS = ("sigma2_model", "degree", "phi_rlp", "phi_rcp_source", "phi_rcp", "n_grid", "n_boot",
-        "seed", "plateau_max")  # fmt: skip
-CFG = {k: PROPS[k]["default"] for k in KEYS}
+CFG = {k: PROPS[k]["default"] for k in STEP_KEYS}
 S_RCP = {"value": 1.1, "stat_err": 0.0, "sys_err": float("nan"), "source": "value"}
 
 

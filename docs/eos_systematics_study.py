@@ -21,13 +21,10 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from analysis.campaign import load_schema  # noqa: E402
 from analysis.plots.eos import plot_compactivity, plot_entropy  # noqa: E402
-from analysis.steps.equation_of_state import compute_equation_of_state  # noqa: E402
+from analysis.steps.equation_of_state import STEP_KEYS, compute_equation_of_state  # noqa: E402
 from analysis.steps.report import compare_with_paper  # noqa: E402
 from analysis.steps.rlp import rlp_table  # noqa: E402
 from analysis.steps.s_rcp import s_rcp_from_tables  # noqa: E402
-
-STEP_KEYS = ("sigma2_model", "degree", "phi_rlp", "phi_rcp_source", "phi_rcp", "n_grid",
-             "n_boot", "seed", "plateau_max")  # fmt: skip
 
 
 def window_ends(dens, per_n):

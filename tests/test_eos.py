@@ -14,6 +14,7 @@ from analysis.campaign import load_schema
 from analysis.io import atomic_write_json
 from analysis.steps.equation_of_state import (
     EOS_COLUMNS,
+    STEP_KEYS,
     compute_equation_of_state,
     equation_of_state,
     fig1c,
@@ -59,8 +60,6 @@ LINES = [(np.inf, 4.1, 0.55, 0.63), (1.0, 4.6, 0.57, 0.63), (0.1, 5.2, 0.60, 0.6
 
 #: The ``equation_of_state`` keys the step takes, at their schema defaults.
 EOS_SCHEMA = load_schema()["properties"]["equation_of_state"]
-STEP_KEYS = ("sigma2_model", "degree", "phi_rlp", "phi_rcp_source", "phi_rcp", "n_grid",
-             "n_boot", "seed", "plateau_max")  # fmt: skip
 DEFAULTS = {k: EOS_SCHEMA["properties"][k]["default"] for k in STEP_KEYS}
 
 
@@ -169,6 +168,70 @@ def test_collapse_fit_error_coverage():
     coverage = np.mean(inside, axis=0)
     assert np.all((coverage > 0.62) & (coverage < 0.74)), coverage
     assert np.mean(chi2_dof) == pytest.approx(1.0, abs=0.05)
+
+
+def _two_lines(rng, offset, rel=0.05, n=12):
+    """Two lines of n packings on ln sigma2 = -4.6 - 30 (phi - 0.6), the second shifted."""
+    phi = np.tile(np.linspace(0.57, 0.63, n), 2)
+    line = np.repeat([0, 1], n)
+    ln = -4.6 - 30.0 * (phi - 0.6) + offset * line + rel * rng.standard_normal(phi.size)
+    return phi, np.exp(ln), rel * np.exp(ln), line
+
+
+def test_collapse_test_is_calibrated_on_one_curve():
+    """Densities that do collapse: p is uniform, so p < alpha in about alpha of the trials."""
+    rng = np.random.default_rng(7)
+    ps = [eos.collapse_test(*_two_lines(rng, 0.0), degree=1, alpha=0.05)["p_value"]
+          for _ in range(400)]  # fmt: skip
+    assert np.mean(np.asarray(ps) < 0.05) == pytest.approx(0.05, abs=0.03)
+    assert np.mean(ps) == pytest.approx(0.5, abs=0.05)
+
+
+def test_collapse_test_rejects_separate_lines():
+    """A 10 % shift between two lines at 5 % errors is found (about 7 sigma), with its sign."""
+    rng = np.random.default_rng(8)
+    res = eos.collapse_test(*_two_lines(rng, 0.10), degree=1, alpha=0.05)
+    assert res["collapses"] is False and res["p_value"] < 1e-6
+    assert res["delta_dof"] == 2 and res["dof_collapse"] == 22 and res["dof_per_line"] == 20
+    lo, hi = res["lines"]
+    assert lo["mean_residual"] < 0 < hi["mean_residual"]
+    err = np.hypot(lo["mean_residual_err"], hi["mean_residual_err"])  # 0.05 / sqrt(6)
+    assert err == pytest.approx(0.05 / np.sqrt(6))
+    assert hi["mean_residual"] - lo["mean_residual"] == pytest.approx(0.10, abs=3 * err)
+    # nested: the difference is the collapse fit's chi2 minus the two lines' own fits'
+    phi, s2, e, line = _two_lines(np.random.default_rng(8), 0.10)
+    own = [eos.fit_log_sigma2(phi[line == k], s2[line == k], e[line == k], 1) for k in (0, 1)]
+    one = eos.fit_log_sigma2(phi, s2, e, 1)
+    assert res["delta_chi2"] == pytest.approx(one.chi2 - own[0].chi2 - own[1].chi2)
+
+
+def test_collapse_test_one_line_is_not_testable():
+    rng = np.random.default_rng(9)
+    phi, s2, e, _ = _two_lines(rng, 0.0)
+    res = eos.collapse_test(phi, s2, e, np.zeros(phi.size, int), degree=1, alpha=0.05)
+    assert res["delta_dof"] == 0 and np.isnan(res["p_value"]) and res["collapses"] is None
+    with pytest.raises(ValueError, match="alpha"):
+        eos.collapse_test(phi, s2, e, np.zeros(phi.size, int), degree=1, alpha=1.5)
+
+
+def test_collapse_title_states_the_verdict():
+    from matplotlib.figure import Figure
+
+    from analysis.plots.fluctuations import collapse_title
+
+    apart = eos.collapse_test(*_two_lines(np.random.default_rng(8), 0.10), 1, 0.05)
+    phi = np.tile(np.linspace(0.57, 0.63, 6), 2)
+    s2 = np.exp(-4.6 - 30.0 * (phi - 0.6))  # exactly one curve: chi2 = 0, p = 1
+    together = eos.collapse_test(phi, s2, 0.05 * s2, np.repeat([0, 1], 6), 1, 0.05)
+    assert together["p_value"] == pytest.approx(1.0) and together["collapses"] is True
+    titles = []
+    for rec in (apart, together, None):
+        ax = Figure().add_subplot()
+        collapse_title(ax, rec)
+        titles.append(ax.get_title())
+    assert f"p = {apart['p_value']:.2g}: no collapse" in titles[0]
+    assert "p = 1: collapse (level 0.05)" in titles[1]
+    assert titles[2] == ""
 
 
 # --------------------------------------------------------------------------- step (tables)
@@ -368,6 +431,11 @@ def test_per_line_model_follows_each_line():
         np.testing.assert_allclose(rows["X"].iloc[1:], ref, rtol=1e-6)
     assert not np.allclose(per["X"].iloc[1:50], col["X"].iloc[1:50])
     assert all("fit" in line for line in prov["lines"])
+    test = prov["sigma2_collapse"]
+    # the lines of the test are the equation of state's, in its order (mu ascending)
+    assert test["collapses"] is False
+    assert [r["mu"] for r in test["lines"]] == [line["mu"] for line in prov["lines"]]
+    assert [r["n"] for r in test["lines"]] == [line["n_fitted"] for line in prov["lines"]]
 
 
 @pytest.mark.parametrize(

@@ -9,6 +9,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from analysis.io import read_json
+
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
@@ -117,6 +119,12 @@ def test_tiny_end_to_end_campaign(tmp_path):
         ), name
     fd = pd.read_csv(tmp_path / "results/tables/fluctuation_density.csv")
     assert sorted(fd["mu"]) == [0.0, float("inf")]
+    # one packing per Z line: the collapse test is recorded, and says it cannot decide
+    collapse = read_json(tmp_path / "results/tables/equation_of_state.csv.provenance.json")[
+        "sigma2_collapse"
+    ]
+    assert collapse["n_lines"] == 2 and collapse["delta_dof"] == 0
+    assert collapse["collapses"] is None
     sh = pd.read_csv(tmp_path / "results/tables/shannon_entropy.csv")
     assert len(sh) == 2
     comparison = pd.read_csv(tmp_path / "results/tables/paper_comparison.csv")

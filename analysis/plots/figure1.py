@@ -93,12 +93,14 @@ def panel_b(
     *,
     color_by: str,
     max_curves: int,
+    collapse: dict | None = None,
 ):
     if fluctuation_density is None:
         return _note(ax, "fluctuation density: fluctuation_density.csv not available")
     from analysis.plots import fluctuations as fplots
 
     fplots.plot_fluctuation_density(ax, fluctuation_density, color_by=color_by)
+    fplots.collapse_title(ax, collapse)
     if fluctuations is not None:
         inset = ax.inset_axes([0.58, 0.55, 0.38, 0.4])
         fplots.plot_extensivity(
@@ -173,10 +175,12 @@ def figure1(
     fluctuation_density: pd.DataFrame | None = None,
     equation_of_state: pd.DataFrame | None = None,
     meso: pd.DataFrame | None = None,
+    collapse: dict | None = None,
 ):
     """The 2 x 3 composite of Fig. 1 (panels a-f, see the module docstring).
 
     s_rcp : s(phi_RCP) in lambda added to s_meso in panels d and e (``s_rcp.json``).
+    collapse : the equation of state's ``sigma2_collapse`` record, stated on panel b.
     Returns a matplotlib ``Figure`` (not attached to pyplot).
     """
     from matplotlib.figure import Figure
@@ -186,7 +190,8 @@ def figure1(
     fig = Figure(figsize=(15, 9), layout="constrained")
     axes = fig.subplots(2, 3).ravel()
     panel_a(axes[0], packings)
-    panel_b(axes[1], fluctuation_density, fluctuations, color_by=color_by, max_curves=max_curves)
+    panel_b(axes[1], fluctuation_density, fluctuations, color_by=color_by, max_curves=max_curves,
+            collapse=collapse)  # fmt: skip
     panel_c(axes[2], equation_of_state, meso)
     panel_d(axes[3], equation_of_state, meso, s_rcp)
     panel_e(axes[4], meso, s_rcp)

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from matplotlib import cm, colors
 
-__all__ = ["plot_fluctuation_density", "plot_extensivity", "pick_examples"]
+__all__ = ["plot_fluctuation_density", "plot_extensivity", "pick_examples", "collapse_title"]
 
 
 def _extensive(df: pd.DataFrame) -> np.ndarray:
@@ -65,6 +65,26 @@ def plot_fluctuation_density(ax, density_df: pd.DataFrame, color_by: str):
     if not finite.any():
         ax.text(0.5, 0.5, "no packing could be fitted", ha="center",
                 va="center", transform=ax.transAxes, fontsize=8, color="0.35")  # fmt: skip
+    return ax
+
+
+def collapse_title(ax, collapse: dict | None):
+    """Write the Fig. 1b collapse test (``analysis.eos.collapse_test``) as the panel's title.
+
+    ``collapse`` is the ``sigma2_collapse`` record of the equation of state's provenance;
+    None (no equation of state) leaves the title empty.
+    """
+    if not collapse:
+        return ax
+    c = collapse
+    verdict = {True: "collapse", False: "no collapse", None: "one line: not testable"}
+    one = c["chi2_collapse"] / c["dof_collapse"] if c["dof_collapse"] > 0 else float("nan")
+    per = c["chi2_per_line"] / c["dof_per_line"] if c["dof_per_line"] > 0 else float("nan")
+    ax.set_title(
+        f"$\\chi^2$/dof {one:.2f} for one curve, {per:.2f} per Z line\n"
+        f"p = {c['p_value']:.2g}: {verdict[c['collapses']]} (level {c['alpha']:g})",
+        fontsize=7,
+    )
     return ax
 
 

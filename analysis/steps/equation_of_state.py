@@ -72,6 +72,10 @@ log = logging.getLogger(__name__)
 
 FLUCTUATION_COLUMNS = [*STATE_POINT_COLUMNS, "phi", "Z", "sigma2", "sigma2_err"]
 RLP_COLUMNS = ["mu", "phi_rlp", "method"]
+#: The ``equation_of_state`` config keys that ``compute_equation_of_state`` takes (the rest
+#: belong to rules s_rcp and rlp).
+STEP_KEYS = ("sigma2_model", "degree", "phi_rlp", "phi_rcp_source", "phi_rcp", "n_grid",
+             "n_boot", "seed", "plateau_max", "collapse_alpha")  # fmt: skip
 EOS_COLUMNS = [
     "mu",
     "Z",
@@ -207,6 +211,7 @@ def compute_equation_of_state(
     n_boot,
     seed,
     plateau_max,
+    collapse_alpha,
 ):
     """X(phi) and s(phi) per Z(mu) line from per-packing fluctuation densities (in memory).
 
@@ -224,6 +229,7 @@ def compute_equation_of_state(
         n_boot=n_boot,
         seed=seed,
         plateau_max=plateau_max,
+        collapse_alpha=collapse_alpha,
     )
     _require_columns(fluctuations, FLUCTUATION_COLUMNS, names[0])
     if phi_rlp == "extrapolated":
@@ -302,6 +308,16 @@ def compute_equation_of_state(
     fits, central, boot = _integrate(
         sub, grids, phi_all[idx], used[idx], used_err[idx], line, cfg, rcps, rng
     )
+    collapse = eos.collapse_test(
+        phi_all[idx], used[idx], used_err[idx], line, degree, collapse_alpha
+    )
+    for row in collapse["lines"]:
+        row["mu"] = sub[row.pop("line")]["mu"]
+    log.info("Fig. 1b collapse test: chi2/dof %.2f one curve, %.2f per line, p = %.2g (%s)",
+             collapse["chi2_collapse"] / max(collapse["dof_collapse"], 1),
+             collapse["chi2_per_line"] / max(collapse["dof_per_line"], 1), collapse["p_value"],
+             {True: "collapse", False: "no collapse", None: "not testable"}[
+                 collapse["collapses"]])  # fmt: skip
     grow = bool(np.any(alt[idx] != used[idx]))
     if grow:
         _, shifted, _ = _integrate(
@@ -387,6 +403,7 @@ def compute_equation_of_state(
             "s(phi_RCP) in quadrature (0 where not assessed)"
         ),
         "fit_collapse": fits[0].as_dict() if sigma2_model == "collapse" and fits else None,
+        "sigma2_collapse": collapse,
         "lines": [info for info, _ in lines],
         "packings_not_fitted": dropped,
     }
@@ -411,6 +428,7 @@ def equation_of_state(
     n_boot,
     seed,
     plateau_max,
+    collapse_alpha,
 ) -> None:
     """Step ``equation_of_state``: read the fluctuation table, s_rcp.json (and rlp.csv), write
     ``equation_of_state.csv`` and its provenance JSON.
@@ -426,7 +444,8 @@ def equation_of_state(
     rlp_df = pd.read_csv(rlp) if rlp is not None else None
     cfg = dict(sigma2_model=sigma2_model, degree=degree, phi_rlp=phi_rlp,
                phi_rcp_source=phi_rcp_source, phi_rcp=phi_rcp, n_grid=n_grid, n_boot=n_boot,
-               seed=seed, plateau_max=plateau_max)  # fmt: skip
+               seed=seed, plateau_max=plateau_max,
+               collapse_alpha=collapse_alpha)  # fmt: skip
     try:
         eos_df, prov = compute_equation_of_state(
             flu, record, rlp_df, names=(str(fluctuations), str(rlp)), **cfg

@@ -315,20 +315,27 @@ def fluctuation_tables(clusters, records, fluctuations, density, config: dict) -
     atomic_write_csv(table, density, provenance=prov)
 
 
-def fig1b(density, fluctuations, figure, color_by: str, max_curves: int) -> None:
-    """Step ``fig1b``: sigma2 against phi; inset var(W_n)/n against n, both cluster rules."""
+def fig1b(density, fluctuations, eos_provenance, figure, color_by: str, max_curves: int) -> None:
+    """Step ``fig1b``: sigma2 against phi; inset var(W_n)/n against n, both cluster rules;
+    the title states the collapse test of the equation of state (``sigma2_collapse`` of
+    ``eos_provenance``, analysis.eos.collapse_test)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from analysis.io import atomic_savefig
-    from analysis.plots.fluctuations import plot_extensivity, plot_fluctuation_density
+    from analysis.io import atomic_savefig, read_json
+    from analysis.plots.fluctuations import (
+        collapse_title,
+        plot_extensivity,
+        plot_fluctuation_density,
+    )
 
     density_df = pd.read_csv(density)
     fluct = pd.read_csv(fluctuations)
     fig, ax = plt.subplots(figsize=(5.0, 4.0), layout="constrained")
     plot_fluctuation_density(ax, density_df, color_by=color_by)
+    collapse_title(ax, read_json(eos_provenance).get("sigma2_collapse"))
     inset = ax.inset_axes([0.55, 0.58, 0.42, 0.39])
     plot_extensivity(inset, fluct, density_df, max_curves=max_curves)
     inset.tick_params(labelsize=6)

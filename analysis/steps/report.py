@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis.io import atomic_savefig, atomic_write_csv
+from analysis.io import atomic_savefig, atomic_write_csv, provenance_path, read_json
 
 log = logging.getLogger(__name__)
 
@@ -391,12 +391,17 @@ def fig1(packings, fluctuations, fluctuation_density, equation_of_state, meso, s
 
     record = read_s_rcp(s_rcp)
     log.info("s(phi_RCP) = %.4g (%s)", record["value"], record["source"])
+    # panel b states the collapse test recorded beside the equation of state
+    collapse = None
+    if equation_of_state is not None and provenance_path(equation_of_state).is_file():
+        collapse = read_json(provenance_path(equation_of_state)).get("sigma2_collapse")
     fig = figure1(
         packings=read(packings),
         fluctuations=read(fluctuations),
         fluctuation_density=read(fluctuation_density),
         equation_of_state=read(equation_of_state),
         meso=read(meso),
+        collapse=collapse,
         s_rcp=record["value"],
         color_by=color_by,
         max_curves=max_curves,

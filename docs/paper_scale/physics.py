@@ -3,21 +3,20 @@
     python3 docs/paper_scale/physics.py RESULTS_DIR > docs/paper_scale/physics.md
 
 RESULTS_DIR is the campaign's results_dir (it reads tables/packings.csv, rlp.csv,
-equation_of_state.csv and fluctuation_density.csv). Each criterion of the issue's
+equation_of_state.csv with its provenance, and paper_comparison.csv). Each criterion of the issue's
 "Physics to show" is one section: the measured numbers, the issue's target, and whether it
-is met. Nothing here is fitted or cut after the fact: the targets are the issue's, and the
-collapse test uses the workflow's own sigma2 fit (analysis.eos.fit_sigma2_model).
+is met. Nothing here is fitted or cut after the fact: the targets are the issue's, the
+paper's phi_RLP and the collapse test are the workflow's own (paper_comparison.csv, and
+analysis.eos.collapse_test as recorded by rule equation_of_state).
 """
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
-from analysis.eos import fit_sigma2_model
+from analysis.io import read_json
 
 # The issue's targets ("Physics to show"), each named once.
 GAS_S_KMIN, GAS_S_KMIN_TOL = 0.04, 0.3  # fluid gas at phi_i = 0.4: within 30 % of 0.04
@@ -26,7 +25,6 @@ MU0_PHI = (0.634, 0.642)  # mu = 0: phi range for every Gamma and phi_i
 MU0_Z = (5.9, 6.1)  # mu = 0: Z range
 PHI_RCP_LINE_END = 0.634  # the dense end of every Z line
 SPAN_MIN = 0.8  # a frictional Z line spans >= 80 % of [phi_RLP, 0.634]
-PAPER_PHI_RLP = 0.55  # the paper's phi_RLP, against mu = inf
 
 
 def _mu_label(mu: float) -> str:
@@ -118,9 +116,11 @@ def mu0_section(pk: pd.DataFrame) -> list[str]:
     return out
 
 
-def rlp_section(rlp: pd.DataFrame) -> list[str]:
+def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame) -> list[str]:
+    """rlp.csv, and the workflow's own comparison of phi_RLP with the paper's
+    (paper_comparison.csv, analysis.steps.report: the paper's value and error live there)."""
     out = [
-        "## 4. phi_RLP(Gamma -> 0), rlp.csv, against the paper's 0.55 at mu = inf",
+        "## 4. phi_RLP(Gamma -> 0), rlp.csv, against the paper's value at mu = inf",
         "",
         "| mu | Z | phi_RLP | stat | sys | packings | Gamma_min | method |",
         "|---|---|---|---|---|---|---|---|",
@@ -130,19 +130,15 @@ def rlp_section(rlp: pd.DataFrame) -> list[str]:
             f"| {_mu_label(r.mu)} | {r.Z:.3f} | {r.phi_rlp:.4f} | {r.phi_rlp_err:.4f} "
             f"| {r.phi_rlp_sys:.4f} | {r.n_packings} | {r.Gamma_min:g} | {r.method} |"
         )
-    inf = rlp[np.isinf(rlp.mu)]
-    if len(inf) and not np.isfinite(inf.phi_rlp.iloc[0]):
-        out += ["", f"mu = inf: no phi_RLP ({inf.method.iloc[0]})."]
-    elif len(inf):
-        r = inf.iloc[0]
-        err = float(np.hypot(np.nan_to_num(r.phi_rlp_err), np.nan_to_num(r.phi_rlp_sys)))
-        dev = r.phi_rlp - PAPER_PHI_RLP
-        out += [
-            "",
-            f"mu = inf: phi_RLP = {r.phi_rlp:.4f} +- {err:.4f} (stat and sys in quadrature), "
-            f"{dev:+.4f} from 0.55, {dev / err:.1f} sigma.",
-        ]
-    out.append("")
+    row = comparison[comparison.quantity.str.startswith("phi_RLP")].iloc[0]
+    out += [
+        "",
+        f"paper_comparison.csv, {row.quantity}: ours {row.ours:.4f} +- {row.ours_err:.4f} "
+        f"(sys {row.ours_sys:.4f}) against the paper's {row.paper:g} +- {row.paper_err:g}: "
+        f"{row.deviation:+.4f}, {row.deviation_sigma:.1f} sigma; agrees: {row.agrees}. "
+        f"{row.note}.",
+        "",
+    ]
     return out
 
 
@@ -187,45 +183,35 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
     return out
 
 
-def collapse_section(fd: pd.DataFrame, degree: int) -> list[str]:
-    ok = fd[np.isfinite(fd.sigma2) & (fd.sigma2 > 0) & (fd.sigma2_err > 0)]
-    mus = np.sort(ok.mu.unique())
-    line = np.searchsorted(mus, ok.mu.to_numpy())
-    args = (ok.phi.to_numpy(), ok.sigma2.to_numpy(), ok.sigma2_err.to_numpy(), line)
-    one = fit_sigma2_model(*args, model="collapse", degree=degree)[0]
-    per = fit_sigma2_model(*args, model="per_line", degree=degree)
-    chi2_per = sum(f.chi2 for f in per)
-    dof_per = sum(f.dof for f in per)
-    d_chi2 = one.chi2 - chi2_per
-    d_dof = one.dof - dof_per
-    p = float(stats.chi2.sf(d_chi2, d_dof)) if d_dof > 0 else float("nan")
+def collapse_section(collapse: dict) -> list[str]:
+    """The collapse test of rule equation_of_state (analysis.eos.collapse_test), as recorded
+    in its provenance and written on fig1b."""
+    c = collapse
     out = [
         "## 6. Fig. 1b: do the fluctuation densities collapse onto one curve?",
         "",
-        f"{len(ok)} packings (of {len(fd)}) with a fluctuation density, {len(mus)} Z lines, "
-        f"ln sigma2 = polynomial of degree {degree} in phi (the workflow's sigma2 fit).",
+        f"{c['n_packings']} packings with a fluctuation density (as they enter Eq. 1), "
+        f"{c['n_lines']} Z lines, ln sigma2 = polynomial of degree {c['degree']} in phi "
+        "(the workflow's sigma2 fit; `sigma2_collapse` of equation_of_state.csv.provenance.json).",
         "",
         "| model | chi2 | dof | chi2/dof |",
         "|---|---|---|---|",
-        f"| one curve for all Z (collapse) | {one.chi2:.1f} | {one.dof} | {one.chi2_dof:.2f} |",
-        f"| one curve per Z line | {chi2_per:.1f} | {dof_per} "
-        f"| {chi2_per / dof_per if dof_per else float('nan'):.2f} |",
+        f"| one curve for all Z (collapse) | {c['chi2_collapse']:.1f} | {c['dof_collapse']} "
+        f"| {c['chi2_collapse'] / c['dof_collapse']:.2f} |",
+        f"| one curve per Z line | {c['chi2_per_line']:.1f} | {c['dof_per_line']} "
+        f"| {c['chi2_per_line'] / c['dof_per_line'] if c['dof_per_line'] else float('nan'):.2f} |",
         "",
-        f"Separate lines improve chi2 by {d_chi2:.1f} for {d_dof} more parameters "
-        f"(p = {p:.2g} that one curve is enough).",
+        f"Separate lines improve chi2 by {c['delta_chi2']:.1f} for {c['delta_dof']} more "
+        f"parameters: p = {c['p_value']:.2g} that one curve is enough; collapse at the "
+        f"{c['alpha']:g} level: {_yes(bool(c['collapses']))}.",
         "",
         "| mu | packings | mean residual of ln sigma2 from the one curve | its error |",
         "|---|---|---|---|",
     ]
-    y = np.log(ok.sigma2.to_numpy())
-    sd = ok.sigma2_err.to_numpy() / ok.sigma2.to_numpy()
-    res = y - np.log(one(ok.phi.to_numpy()))
-    for k, mu in enumerate(mus):
-        m = line == k
-        w = 1 / sd[m] ** 2
+    for r in c["lines"]:
         out.append(
-            f"| {_mu_label(mu)} | {int(m.sum())} | {np.sum(w * res[m]) / np.sum(w):+.3f} "
-            f"| {1 / np.sqrt(np.sum(w)):.3f} |"
+            f"| {_mu_label(float(r['mu']))} | {r['n']} | {r['mean_residual']:+.3f} "
+            f"| {r['mean_residual_err']:.3f} |"
         )
     out.append("")
     return out
@@ -236,9 +222,8 @@ def main(results_dir: str) -> None:
     pk = pd.read_csv(tables / "packings.csv")
     rlp = pd.read_csv(tables / "rlp.csv")
     eos = pd.read_csv(tables / "equation_of_state.csv")
-    fd = pd.read_csv(tables / "fluctuation_density.csv")
-    prov = json.loads((tables / "equation_of_state.csv.provenance.json").read_text())
-    degree = int(prov["config"]["degree"])
+    comparison = pd.read_csv(tables / "paper_comparison.csv")
+    prov = read_json(tables / "equation_of_state.csv.provenance.json")
     lines = [
         f"# Physics of the campaign in {Path(results_dir).name} (issue 12's list)",
         "",
@@ -249,9 +234,9 @@ def main(results_dir: str) -> None:
     lines += gas_section(pk)
     lines += plateau_section(pk)
     lines += mu0_section(pk)
-    lines += rlp_section(rlp)
+    lines += rlp_section(rlp, comparison)
     lines += span_section(pk, rlp, eos)
-    lines += collapse_section(fd, degree)
+    lines += collapse_section(prov["sigma2_collapse"])
     print("\n".join(lines))
 
 

@@ -87,6 +87,7 @@ rule equation_of_state:
         n_boot=EOS_CONFIG["n_boot"],
         seed=EOS_CONFIG["seed"],
         plateau_max=EOS_CONFIG["plateau_max"],
+        collapse_alpha=EOS_CONFIG["collapse_alpha"],
     script:
         "../scripts/equation_of_state.py"
 

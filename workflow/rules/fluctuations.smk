@@ -53,6 +53,7 @@ rule fig1b:
     input:
         density=rules.fluctuation_tables.output.density,
         fluctuations=rules.fluctuation_tables.output.fluctuations,
+        eos_provenance=f"{RESULTS}/tables/equation_of_state.csv.provenance.json",
     output:
         figure=report(
             f"{RESULTS}/figures/fig1b.png",

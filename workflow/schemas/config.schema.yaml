@@ -714,6 +714,17 @@ properties:
           whose fit_status is not `extensive`, enters Eq. (1) with var(W_n)/n at n ~ N/10
           (sigma2_nmax), the paper's reading, and the change from its window fit is carried
           as the systematic X_sys, s_sys (1.15: the homogeneity target of issue 12).
+      collapse_alpha:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.05
+        description: >
+          Significance level of the Fig. 1b collapse test (analysis.eos.collapse_test,
+          recorded as sigma2_collapse in equation_of_state.csv.provenance.json and written on
+          fig1b and panel b of fig1): the fluctuation densities of all Z lines are said to
+          collapse onto one curve, as the paper finds, when the nested chi2 test of one
+          ln sigma2 fit against one per line gives p >= collapse_alpha.
       rlp_beta:
         type: number
         minimum: 0.01

@@ -1,0 +1,80 @@
+"""Force balance of a campaign's frictionless packings: are the hypostatic ones static?
+
+    python3 docs/paper_scale/force_balance.py RESULTS_DIR > docs/paper_scale/force_balance.md
+
+A rigid frictionless packing has Z >= 6 on its non-rattlers and zero net force on every
+grain. For every finished mu = 0 packing of RESULTS_DIR this reports, next to p* and Z:
+
+- the relative force imbalance of each non-rattler, |F_i| / <f_n>, where
+  F_i = sum_j f_n,ij n_ij is the net normal contact force on grain i (n_ij the unit vector
+  from j to i, minimum image) and <f_n> the mean normal force of the force-carrying
+  contacts; at mu = 0 the contacts carry no tangential force, so F_i is the whole contact
+  force (gravity is off);
+- its median and 90th percentile over the non-rattlers.
+
+Contacts and rattlers follow rule characterise (normal force > jamming.force_tol <f_n>,
+iterative removal below 4 contacts; ``analysis.packing.remove_rattlers``). This is a study
+script beside the workflow, not a step.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from analysis.io import read_json, read_packing
+from analysis.packing import minimum_image, remove_rattlers
+
+FORCE_TOL = 1e-6  # the schema's jamming.force_tol, as recorded in every characterise.json
+MIN_CONTACTS = 4  # frictionless: d + 1
+
+
+def imbalance(packing) -> tuple[np.ndarray, np.ndarray]:
+    """(|F_i| / <f_n> of the non-rattlers, keep mask) of one frictionless packing."""
+    fn = packing.normal_force
+    carrying = fn > FORCE_TOL * fn.mean()
+    pairs, f = packing.contacts[carrying], fn[carrying]
+    keep, _ = remove_rattlers(pairs, packing.N, MIN_CONTACTS)
+    dr = minimum_image(
+        packing.positions[pairs[:, 0]] - packing.positions[pairs[:, 1]], packing.box_length
+    )
+    n = dr / np.linalg.norm(dr, axis=1, keepdims=True)
+    force = np.zeros((packing.N, 3))
+    np.add.at(force, pairs[:, 0], f[:, None] * n)
+    np.add.at(force, pairs[:, 1], -f[:, None] * n)
+    return np.linalg.norm(force[keep], axis=1) / f.mean(), keep
+
+
+def main(results_dir: str) -> None:
+    root = Path(results_dir)
+    rows = []
+    for folder in sorted((root / "characterise").glob("mu0_*")):
+        char = read_json(folder / "characterise.json")
+        if char["criteria"]["force_tol"] != FORCE_TOL:
+            raise SystemExit(f"{folder}: force_tol {char['criteria']['force_tol']} != {FORCE_TOL}")
+        rel, _ = imbalance(read_packing(root / "packing" / folder.name))
+        rows.append(
+            {
+                "id": folder.name,
+                "phi_i": char["phi_i"],
+                "Gamma": char["Gamma"],
+                "pstar": char["pstar"],
+                "Z": char["Z"],
+                "median |F|/<f_n>": np.median(rel),
+                "90% |F|/<f_n>": np.quantile(rel, 0.9),
+            }
+        )
+    df = pd.DataFrame(rows).sort_values("pstar")
+    print("# Force balance of the mu = 0 packings (`docs/paper_scale/force_balance.py`)\n")
+    print(f"{len(df)} packings of `{results_dir}`, sorted by p*.\n")
+    print(df.to_markdown(index=False, floatfmt=".4g"))
+    print(
+        "\nSpearman rank correlation of Z with p*: "
+        f"{df['Z'].corr(df['pstar'], method='spearman'):.2f}; of the median imbalance with "
+        f"p*: {df['median |F|/<f_n>'].corr(df['pstar'], method='spearman'):.2f}."
+    )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
