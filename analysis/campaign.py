@@ -357,6 +357,7 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "p_min": jam["p_min"],
         "p_max": jam["p_max"],
         "ke_tol": jam["ke_tol"],
+        "f_tol": jam["f_tol"],
         "max_refine": jam["max_refinements"],
         "max_steps": jam["max_steps"],
     }

@@ -36,6 +36,7 @@ __all__ = [
     "minimum_image",
     "geometric_contacts",
     "remove_rattlers",
+    "net_normal_force",
     "coordination",
 ]
 
@@ -237,6 +238,25 @@ def coordination(pairs: np.ndarray, n_particles: int, min_contacts: int = 4) -> 
         "n_rattlers": n_particles - n_nr,
         "rattler_iterations": iterations,
     }
+
+
+def net_normal_force(packing: Packing) -> np.ndarray:
+    """Net normal contact force on every grain, F_i = sum_j f_n,ij n_ij, shape (N, 3), newtons.
+
+    n_ij is the unit vector from j to i (minimum image), f_n,ij >= 0 the normal force of
+    contact ij (``packing.normal_force``). At mu = 0 this is the whole contact force on the
+    grain; with friction the tangential forces are missing (the contact dump has their
+    magnitudes, not their directions). A packing in force balance has F_i ~ 0 for all i.
+    """
+    pairs = packing.contacts
+    dr = minimum_image(
+        packing.positions[pairs[:, 0]] - packing.positions[pairs[:, 1]], packing.box_length
+    )
+    fn = packing.normal_force[:, None] * dr / np.linalg.norm(dr, axis=1, keepdims=True)
+    force = np.zeros((packing.N, 3))
+    np.add.at(force, pairs[:, 0], fn)
+    np.add.at(force, pairs[:, 1], -fn)
+    return force
 
 
 def characterise(

@@ -16,7 +16,7 @@ import yaml
 
 from analysis.campaign import packing_params, state_points, validate_config
 from analysis.io import DumpFormatError, read_lammps_dump, read_packing, read_summary
-from analysis.packing import characterise
+from analysis.packing import characterise, net_normal_force
 from analysis.steps.characterise import characterise as characterise_step
 from analysis.steps.characterise import characterise_criteria
 from analysis.steps.packing import (
@@ -151,6 +151,12 @@ def test_frictionless_tiny_packing_is_jammed(frictionless_run):
     assert 5.7 < s["Z"] < 6.3  # isostatic frictionless
     assert cfg["jamming"]["p_min"] <= s["pstar"] <= cfg["jamming"]["p_max"]
     assert s["kinetic_energy_star"] < cfg["jamming"]["ke_tol"] * s["pstar"]
+    # in force balance: the deck's <|F_i|> is the contacts' (mu = 0: normal forces only)
+    pk = read_packing(tmp / "out")
+    mean_f = np.linalg.norm(net_normal_force(pk), axis=1).mean()
+    G = cfg["material"]["shear_modulus"]
+    assert s["net_force_star"] == pytest.approx(mean_f / (G * pk.mean_diameter**2), rel=0.05)
+    assert s["net_force_star"] < cfg["jamming"]["f_tol"] * s["pstar"]
     assert s["mean_overlap"] < 1e-3
     assert s["lammps"]["version"].startswith("22 Jul 2025")
     assert s["params"]["deck"]["G"] == cfg["material"]["shear_modulus"]

@@ -10,7 +10,9 @@ grain. For every finished mu = 0 packing of RESULTS_DIR this reports, next to p*
   from j to i, minimum image) and <f_n> the mean normal force of the force-carrying
   contacts; at mu = 0 the contacts carry no tangential force, so F_i is the whole contact
   force (gravity is off);
-- its median and 90th percentile over the non-rattlers.
+- its median and 90th percentile over the non-rattlers;
+- <|F_i|> / (p d^2) over all grains, the quantity of the deck's force-balance criterion
+  (jamming.f_tol, added after this campaign was made).
 
 Contacts and rattlers follow rule characterise (normal force > jamming.force_tol <f_n>,
 iterative removal below 4 contacts; ``analysis.packing.remove_rattlers``). This is a study
@@ -24,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.io import read_json, read_packing
-from analysis.packing import minimum_image, remove_rattlers
+from analysis.packing import net_normal_force, remove_rattlers
 
 FORCE_TOL = 1e-6  # the schema's jamming.force_tol, as recorded in every characterise.json
 MIN_CONTACTS = 4  # frictionless: d + 1
@@ -34,16 +36,9 @@ def imbalance(packing) -> tuple[np.ndarray, np.ndarray]:
     """(|F_i| / <f_n> of the non-rattlers, keep mask) of one frictionless packing."""
     fn = packing.normal_force
     carrying = fn > FORCE_TOL * fn.mean()
-    pairs, f = packing.contacts[carrying], fn[carrying]
-    keep, _ = remove_rattlers(pairs, packing.N, MIN_CONTACTS)
-    dr = minimum_image(
-        packing.positions[pairs[:, 0]] - packing.positions[pairs[:, 1]], packing.box_length
-    )
-    n = dr / np.linalg.norm(dr, axis=1, keepdims=True)
-    force = np.zeros((packing.N, 3))
-    np.add.at(force, pairs[:, 0], f[:, None] * n)
-    np.add.at(force, pairs[:, 1], -f[:, None] * n)
-    return np.linalg.norm(force[keep], axis=1) / f.mean(), keep
+    keep, _ = remove_rattlers(packing.contacts[carrying], packing.N, MIN_CONTACTS)
+    force = net_normal_force(packing)
+    return np.linalg.norm(force[keep], axis=1) / fn[carrying].mean(), keep
 
 
 def main(results_dir: str) -> None:
@@ -53,7 +48,10 @@ def main(results_dir: str) -> None:
         char = read_json(folder / "characterise.json")
         if char["criteria"]["force_tol"] != FORCE_TOL:
             raise SystemExit(f"{folder}: force_tol {char['criteria']['force_tol']} != {FORCE_TOL}")
-        rel, _ = imbalance(read_packing(root / "packing" / folder.name))
+        packing = read_packing(root / "packing" / folder.name)
+        rel, _ = imbalance(packing)
+        scale = char["pressure"] * packing.mean_diameter**2  # p d^2, the deck's f_tol unit
+        mean_f = np.linalg.norm(net_normal_force(packing), axis=1).mean() / scale
         rows.append(
             {
                 "id": folder.name,
@@ -63,6 +61,7 @@ def main(results_dir: str) -> None:
                 "Z": char["Z"],
                 "median |F|/<f_n>": np.median(rel),
                 "90% |F|/<f_n>": np.quantile(rel, 0.9),
+                "<|F|>/(p d^2), all grains": mean_f,
             }
         )
     df = pd.DataFrame(rows).sort_values("pstar")

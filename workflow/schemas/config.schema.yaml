@@ -289,8 +289,9 @@ properties:
     default: {}
     description: >
       When a packing counts as jammed: after relaxation at fixed volume the reduced pressure
-      p* = p / G lies in [p_min, p_max] and the reduced kinetic energy
-      e* = E_kin / (N V_g G) is below ke_tol p*.
+      p* = p / G lies in [p_min, p_max], the reduced kinetic energy
+      e* = E_kin / (N V_g G) is below ke_tol p*, and the grains are in force balance,
+      <|F_i|> < f_tol p d^2.
     properties:
       p_min:
         type: number
@@ -315,6 +316,19 @@ properties:
         description: >
           At rest when e* < ke_tol p*, i.e. the kinetic stress is a fraction ~ke_tol of
           the contact stress.
+      f_tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 5.0e-3
+        description: >
+          In force balance when the mean net force on a grain, <|F_i|> (contact and
+          friction forces, all grains), is below f_tol p d^2; a contact force is ~0.8 p d^2
+          at phi ~ 0.64. The kinetic criterion alone accepts slowly creeping packings: at
+          N = 10^4, mu = 0, p* ~ 3e-8 it stopped at <|F_i|> = 0.022 p d^2 with Z = 5.83
+          after rattler removal; relaxing at fixed volume to 0.0023 p d^2 gave Z = 5.96
+          (docs/paper_scale/force_balance.md). Recorded per packing as net_force_star,
+          <|F_i|> / (G d^2).
       max_refinements:
         type: integer
         minimum: 1
