@@ -214,7 +214,12 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
         p = P(chi2_{Delta dof} >= Delta chi2)
 
     p is the probability of a Delta chi2 this large if the densities do collapse and the
-    errors sigma2_err are right; ``collapses`` is p >= alpha.
+    errors sigma2_err are right. Where the per-line fits scatter more than their errors
+    allow (chi2/dof > 1: the jackknife errors are too small, or the form too simple), the
+    errors are scaled as in the PDG's averages, S^2 = max(1, chi2_per_line/dof_per_line),
+    and p_scaled = P(chi2_{Delta dof} >= Delta chi2 / S^2) >= p. The verdict:
+    ``collapses`` True when p and p_scaled are both >= alpha, False when both are below,
+    None ("undecided") when only the scaled errors allow one curve (or Delta dof = 0).
 
     Parameters
     ----------
@@ -227,7 +232,8 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
     -------
     dict: ``chi2_collapse``, ``dof_collapse``, ``chi2_per_line``, ``dof_per_line``,
     ``delta_chi2``, ``delta_dof``, ``p_value`` (NaN when Delta dof is 0: one line, or lines
-    too short to differ), ``collapses`` (None then), ``alpha``, ``n_packings``, ``n_lines``,
+    too short to differ), ``scale2`` (S^2), ``p_value_scaled``, ``collapses``, ``verdict``
+    (words), ``alpha``, ``n_packings``, ``n_lines``,
     and ``lines``: per line its label, ``n`` and the weighted mean residual of ln sigma2 from
     the collapse curve with its error 1/sqrt(sum w).
     """
@@ -244,6 +250,16 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
     d_chi2 = max(one.chi2 - chi2_per, 0.0)  # >= 0 up to rounding: the models are nested
     d_dof = one.dof - dof_per
     p = float(stats.chi2.sf(d_chi2, d_dof)) if d_dof > 0 else float("nan")
+    scale2 = max(1.0, chi2_per / dof_per) if dof_per > 0 else 1.0
+    p_scaled = float(stats.chi2.sf(d_chi2 / scale2, d_dof)) if d_dof > 0 else float("nan")
+    if not np.isfinite(p):
+        collapses, verdict = None, "not testable (one line, or lines too short)"
+    elif p >= alpha:
+        collapses, verdict = True, "collapse"
+    elif p_scaled < alpha:
+        collapses, verdict = False, "no collapse"
+    else:
+        collapses, verdict = None, "undecided: one curve only within errors scaled by S"
     w = (sigma2 / err) ** 2
     res = np.log(sigma2) - np.log(one(phi))
     rows = [
@@ -266,8 +282,11 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
         "delta_chi2": float(d_chi2),
         "delta_dof": int(d_dof),
         "p_value": p,
+        "scale2": float(scale2),
+        "p_value_scaled": p_scaled,
         "alpha": float(alpha),
-        "collapses": bool(p >= alpha) if np.isfinite(p) else None,
+        "collapses": collapses,
+        "verdict": verdict,
         "n_packings": int(phi.size),
         "n_lines": int(len(labels)),
         "lines": rows,

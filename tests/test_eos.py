@@ -7,7 +7,7 @@ import logging
 import numpy as np
 import pandas as pd
 import pytest
-from scipy import integrate
+from scipy import integrate, stats
 
 from analysis import eos
 from analysis.campaign import load_schema
@@ -229,9 +229,28 @@ def test_collapse_title_states_the_verdict():
         ax = Figure().add_subplot()
         collapse_title(ax, rec)
         titles.append(ax.get_title())
-    assert f"p = {apart['p_value']:.2g}: no collapse" in titles[0]
-    assert "p = 1: collapse (level 0.05)" in titles[1]
+    assert f"p = {apart['p_value']:.2g};" in titles[0]
+    assert titles[0].endswith("\nno collapse (level 0.05)")
+    assert titles[1].endswith("\ncollapse (level 0.05)")
     assert titles[2] == ""
+
+
+def test_collapse_test_scales_errors_that_are_too_small():
+    """Per-line scatter twice the quoted errors: S^2 ~ 4.8 and a 1.6-error shift between the
+    lines is significant only with the errors as given: undecided."""
+    n, e = 12, 0.05
+    phi = np.tile(np.linspace(0.57, 0.63, n), 2)
+    line = np.repeat([0, 1], n)
+    wiggle = 2.0 * e * (-1.0) ** np.arange(2 * n)  # residuals +-2e, orthogonal to a line
+    ln = -4.6 - 30.0 * (phi - 0.6) + 1.6 * e * line + wiggle
+    res = eos.collapse_test(phi, np.exp(ln), e * np.exp(ln), line, degree=1, alpha=0.05)
+    assert res["scale2"] == pytest.approx(res["chi2_per_line"] / res["dof_per_line"])
+    assert res["scale2"] == pytest.approx(4.8, rel=0.1)
+    assert res["p_value_scaled"] == pytest.approx(
+        stats.chi2.sf(res["delta_chi2"] / res["scale2"], res["delta_dof"])
+    )
+    assert res["p_value"] < 0.05 <= res["p_value_scaled"]
+    assert res["collapses"] is None and res["verdict"].startswith("undecided")
 
 
 # --------------------------------------------------------------------------- step (tables)

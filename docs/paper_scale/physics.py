@@ -202,8 +202,10 @@ def collapse_section(collapse: dict) -> list[str]:
         f"| {c['chi2_per_line'] / c['dof_per_line'] if c['dof_per_line'] else float('nan'):.2f} |",
         "",
         f"Separate lines improve chi2 by {c['delta_chi2']:.1f} for {c['delta_dof']} more "
-        f"parameters: p = {c['p_value']:.2g} that one curve is enough; collapse at the "
-        f"{c['alpha']:g} level: {_yes(bool(c['collapses']))}.",
+        f"parameters: p = {c['p_value']:.2g} that one curve is enough with the errors as "
+        f"given; the per-line fits have chi2/dof = S^2 = {c['scale2']:.2f}, and with the "
+        f"errors scaled by S, p = {c['p_value_scaled']:.2g}. Verdict at the {c['alpha']:g} "
+        f"level (analysis.eos.collapse_test): **{c['verdict']}**.",
         "",
         "| mu | packings | mean residual of ln sigma2 from the one curve | its error |",
         "|---|---|---|---|",

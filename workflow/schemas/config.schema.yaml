@@ -738,7 +738,9 @@ properties:
           recorded as sigma2_collapse in equation_of_state.csv.provenance.json and written on
           fig1b and panel b of fig1): the fluctuation densities of all Z lines are said to
           collapse onto one curve, as the paper finds, when the nested chi2 test of one
-          ln sigma2 fit against one per line gives p >= collapse_alpha.
+          ln sigma2 fit against one per line gives p >= collapse_alpha; not to collapse when
+          p is below it even with the errors scaled by the per-line fits' chi2/dof (where
+          above 1); undecided otherwise.
       rlp_beta:
         type: number
         minimum: 0.01
