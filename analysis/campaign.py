@@ -250,11 +250,32 @@ def _rule_fluctuation_window(config: dict) -> list[str]:
 #: Cross-key rules the JSON schema cannot express. Each takes the defaulted, schema-valid
 #: config and returns error lines ``config key 'a.b': ... (rule: ...)`` (empty when fine).
 #: This list is the one place such rules live; the steps never re-check a key.
+def timestep(protocol: dict, Gamma: float) -> float:
+    """MD timestep in t0 of a packing at rate Gamma: ``protocol.timestep_by_Gamma``'s entry
+    for that Gamma (equal to 1e-12 relative), else ``protocol.timestep``."""
+    for entry in protocol["timestep_by_Gamma"]:
+        if math.isclose(entry["Gamma"], Gamma, rel_tol=1e-12):
+            return float(entry["timestep"])
+    return float(protocol["timestep"])
+
+
+def _rule_timestep_by_Gamma(config: dict) -> list[str]:
+    gammas = [e["Gamma"] for e in config["protocol"]["timestep_by_Gamma"]]
+    dup = sorted({g for g in gammas if sum(math.isclose(g, h, rel_tol=1e-12) for h in gammas) > 1})
+    if dup:
+        return [
+            f"config key 'protocol.timestep_by_Gamma': Gamma {', '.join(f'{g:g}' for g in dup)} "
+            "given more than once (rule: one timestep per Gamma)"
+        ]
+    return []
+
+
 CROSS_KEY_RULES = [
     _rule_p_window,
     _rule_fluctuation_window,
     _rule_meso_X_window,
     _rule_rlp_beta,
+    _rule_timestep_by_Gamma,
     _rule_finite,
     _rule_shannon_n_window,
     _rule_unique_state_points,
@@ -346,7 +367,7 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "nu": mat["poisson_ratio"],
         "rho": mat["density"],
         "e_rest": mat["restitution"],
-        "dt_t0": proto["timestep"],
+        "dt_t0": timestep(proto, sp["Gamma"]),
         "skin_d": proto["neighbor_skin"],
         "strain_step": proto["strain_step"],
         "relax_steps": proto["relax_steps"],

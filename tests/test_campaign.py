@@ -61,6 +61,21 @@ def test_defaults_are_filled():
         ),
         (lambda c: c["sweep"].__setitem__("Gamma", []), "sweep.Gamma", "minItems"),
         (lambda c: c["jamming"].__setitem__("p_min", 1e-5), "jamming.p_min", "p_min < p_max"),
+        (
+            lambda c: c["protocol"].__setitem__(
+                "timestep_by_Gamma",
+                [{"Gamma": 1e-4, "timestep": 0.5}, {"Gamma": 1e-4, "timestep": 0.3}],
+            ),
+            "protocol.timestep_by_Gamma",
+            "one timestep per Gamma",
+        ),
+        (
+            lambda c: c["protocol"].__setitem__(
+                "timestep_by_Gamma", [{"Gamma": 1e-4, "timestep": 3.0}]
+            ),
+            "protocol.timestep_by_Gamma[0].timestep",
+            "maximum",
+        ),
     ],
 )
 def test_bad_config_names_key_and_rule(config, edit, key, rule):
@@ -111,6 +126,19 @@ def test_packing_params_change_only_with_physics(config):
     assert packing_params(other, sp) == a
     other["material"]["shear_modulus"] = 3.0e10
     assert packing_params(other, sp) != a
+
+
+def test_timestep_by_Gamma_overrides_only_its_rate(config):
+    """Only the packings at the listed Gamma get its timestep (and so rerun)."""
+    fast = {"mu": 0.5, "Gamma": 1e-4, "phi_i": 0.4, "N": 100, "seed": 1}
+    slow = dict(fast, Gamma=1e-5)
+    before = {g: packing_params(config, sp) for g, sp in (("fast", fast), ("slow", slow))}
+    other = copy.deepcopy(config)
+    other["protocol"]["timestep_by_Gamma"] = [{"Gamma": 1.0e-4, "timestep": 0.25}]
+    validate_config(other)
+    assert packing_params(other, fast)["deck"]["dt_t0"] == 0.25
+    assert packing_params(other, slow) == before["slow"]
+    assert before["fast"]["deck"]["dt_t0"] == config["protocol"]["timestep"]
 
 
 def test_all_config_files_are_valid():

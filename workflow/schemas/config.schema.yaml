@@ -229,7 +229,31 @@ properties:
         exclusiveMinimum: 0
         maximum: 2.0
         default: 0.5
-        description: MD timestep in units of t0.
+        description: MD timestep in units of t0 (at every Gamma not in timestep_by_Gamma).
+      timestep_by_Gamma:
+        type: array
+        default: []
+        description: >
+          Timesteps for particular rates, overriding `timestep` for the state points at that
+          Gamma, e.g. `[{Gamma: 1.0e-4, timestep: 0.5}]`: the fastest compression has the
+          hardest impacts, and at N = 10^4, mu = inf, Gamma = 1e-4 LAMMPS loses atoms at
+          1.0 t0, which is stable at 1e-5 (docs/paper_scale/README.md). Each Gamma at most
+          once; a Gamma not in the sweep is ignored.
+        items:
+          type: object
+          additionalProperties: false
+          required: [Gamma, timestep]
+          properties:
+            Gamma:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 1.0
+              description: A compression rate of the sweep.
+            timestep:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 2.0
+              description: MD timestep in units of t0 for the packings at that Gamma.
       neighbor_skin:
         type: number
         exclusiveMinimum: 0
