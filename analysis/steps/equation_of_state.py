@@ -313,11 +313,11 @@ def compute_equation_of_state(
     )
     for row in collapse["lines"]:
         row["mu"] = sub[row.pop("line")]["mu"]
-    log.info("Fig. 1b collapse test: chi2/dof %.2f one curve, %.2f per line, p = %.2g (%s)",
+    log.info("Fig. 1b collapse test: chi2/dof %.2f one curve, %.2f per line, p = %.2g "
+             "(%.2g with errors scaled): %s",
              collapse["chi2_collapse"] / max(collapse["dof_collapse"], 1),
              collapse["chi2_per_line"] / max(collapse["dof_per_line"], 1), collapse["p_value"],
-             {True: "collapse", False: "no collapse", None: "not testable"}[
-                 collapse["collapses"]])  # fmt: skip
+             collapse["p_value_scaled"], collapse["verdict"])  # fmt: skip
     grow = bool(np.any(alt[idx] != used[idx]))
     if grow:
         _, shifted, _ = _integrate(
