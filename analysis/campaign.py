@@ -247,18 +247,6 @@ def _rule_fluctuation_window(config: dict) -> list[str]:
     return []
 
 
-#: Cross-key rules the JSON schema cannot express. Each takes the defaulted, schema-valid
-#: config and returns error lines ``config key 'a.b': ... (rule: ...)`` (empty when fine).
-#: This list is the one place such rules live; the steps never re-check a key.
-def timestep(protocol: dict, Gamma: float) -> float:
-    """MD timestep in t0 of a packing at rate Gamma: ``protocol.timestep_by_Gamma``'s entry
-    for that Gamma (equal to 1e-12 relative), else ``protocol.timestep``."""
-    for entry in protocol["timestep_by_Gamma"]:
-        if math.isclose(entry["Gamma"], Gamma, rel_tol=1e-12):
-            return float(entry["timestep"])
-    return float(protocol["timestep"])
-
-
 def _rule_timestep_by_Gamma(config: dict) -> list[str]:
     gammas = [e["Gamma"] for e in config["protocol"]["timestep_by_Gamma"]]
     dup = sorted({g for g in gammas if sum(math.isclose(g, h, rel_tol=1e-12) for h in gammas) > 1})
@@ -270,6 +258,9 @@ def _rule_timestep_by_Gamma(config: dict) -> list[str]:
     return []
 
 
+#: Cross-key rules the JSON schema cannot express. Each takes the defaulted, schema-valid
+#: config and returns error lines ``config key 'a.b': ... (rule: ...)`` (empty when fine).
+#: This list is the one place such rules live; the steps never re-check a key.
 CROSS_KEY_RULES = [
     _rule_p_window,
     _rule_fluctuation_window,
@@ -346,6 +337,15 @@ def lammps_xmu(mu: float) -> float:
     if mu < 0 or math.isnan(mu):
         raise ConfigError(f"sweep.mu: friction must be >= 0, got {mu}")
     return LAMMPS_XMU_MAX if mu > LAMMPS_XMU_MAX else float(mu)
+
+
+def timestep(protocol: dict, Gamma: float) -> float:
+    """MD timestep in t0 of a packing at rate Gamma: ``protocol.timestep_by_Gamma``'s entry
+    for that Gamma (equal to 1e-12 relative), else ``protocol.timestep``."""
+    for entry in protocol["timestep_by_Gamma"]:
+        if math.isclose(entry["Gamma"], Gamma, rel_tol=1e-12):
+            return float(entry["timestep"])
+    return float(protocol["timestep"])
 
 
 def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
