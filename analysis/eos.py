@@ -231,8 +231,9 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
     Returns
     -------
     dict: ``chi2_collapse``, ``dof_collapse``, ``chi2_per_line``, ``dof_per_line``,
-    ``delta_chi2``, ``delta_dof``, ``p_value`` (NaN when Delta dof is 0: one line, or lines
-    too short to differ), ``scale2`` (S^2), ``p_value_scaled``, ``collapses``, ``verdict``
+    ``chi2_dof_collapse``, ``chi2_dof_per_line`` (chi2/dof, NaN at dof 0), ``delta_chi2``,
+    ``delta_dof``, ``p_value`` (NaN when Delta dof is 0: one line, or lines too short to
+    differ), ``scale2`` (S^2), ``p_value_scaled``, ``collapses``, ``verdict``
     (words), ``alpha``, ``n_packings``, ``n_lines``,
     and ``lines``: per line its label, ``n`` and the weighted mean residual of ln sigma2 from
     the collapse curve with its error 1/sqrt(sum w).
@@ -250,7 +251,8 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
     d_chi2 = max(one.chi2 - chi2_per, 0.0)  # >= 0 up to rounding: the models are nested
     d_dof = one.dof - dof_per
     p = float(stats.chi2.sf(d_chi2, d_dof)) if d_dof > 0 else float("nan")
-    scale2 = max(1.0, chi2_per / dof_per) if dof_per > 0 else 1.0
+    chi2_dof_per = chi2_per / dof_per if dof_per > 0 else float("nan")
+    scale2 = max(1.0, chi2_dof_per) if dof_per > 0 else 1.0
     p_scaled = float(stats.chi2.sf(d_chi2 / scale2, d_dof)) if d_dof > 0 else float("nan")
     if not np.isfinite(p):
         collapses, verdict = None, "not testable (one line, or lines too short)"
@@ -279,6 +281,8 @@ def collapse_test(phi, sigma2, sigma2_err, line, degree: int, alpha: float) -> d
         "dof_collapse": int(one.dof),
         "chi2_per_line": chi2_per,
         "dof_per_line": dof_per,
+        "chi2_dof_collapse": float(one.chi2_dof),
+        "chi2_dof_per_line": float(chi2_dof_per),
         "delta_chi2": float(d_chi2),
         "delta_dof": int(d_dof),
         "p_value": p,

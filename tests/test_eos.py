@@ -245,6 +245,7 @@ def test_collapse_test_scales_errors_that_are_too_small():
     ln = -4.6 - 30.0 * (phi - 0.6) + 1.6 * e * line + wiggle
     res = eos.collapse_test(phi, np.exp(ln), e * np.exp(ln), line, degree=1, alpha=0.05)
     assert res["scale2"] == pytest.approx(res["chi2_per_line"] / res["dof_per_line"])
+    assert res["chi2_dof_per_line"] == res["scale2"]
     assert res["scale2"] == pytest.approx(4.8, rel=0.1)
     assert res["p_value_scaled"] == pytest.approx(
         stats.chi2.sf(res["delta_chi2"] / res["scale2"], res["delta_dof"])

@@ -77,10 +77,9 @@ def collapse_title(ax, collapse: dict | None):
     if not collapse:
         return ax
     c = collapse
-    one = c["chi2_collapse"] / c["dof_collapse"] if c["dof_collapse"] > 0 else float("nan")
-    per = c["chi2_per_line"] / c["dof_per_line"] if c["dof_per_line"] > 0 else float("nan")
     ax.set_title(
-        f"$\\chi^2$/dof: one curve for all Z {one:.2f}, one per Z line {per:.2f}\n"
+        f"$\\chi^2$/dof: one curve for all Z {c['chi2_dof_collapse']:.2f}, one per Z line "
+        f"{c['chi2_dof_per_line']:.2f}\n"
         f"p = {c['p_value']:.2g}; {c['p_value_scaled']:.2g} with errors scaled by "
         f"$S^2$ = {c['scale2']:.2f}\n{c['verdict']} (level {c['alpha']:g})",
         fontsize=7,

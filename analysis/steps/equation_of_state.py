@@ -315,8 +315,7 @@ def compute_equation_of_state(
         row["mu"] = sub[row.pop("line")]["mu"]
     log.info("Fig. 1b collapse test: chi2/dof %.2f one curve, %.2f per line, p = %.2g "
              "(%.2g with errors scaled): %s",
-             collapse["chi2_collapse"] / max(collapse["dof_collapse"], 1),
-             collapse["chi2_per_line"] / max(collapse["dof_per_line"], 1), collapse["p_value"],
+             collapse["chi2_dof_collapse"], collapse["chi2_dof_per_line"], collapse["p_value"],
              collapse["p_value_scaled"], collapse["verdict"])  # fmt: skip
     grow = bool(np.any(alt[idx] != used[idx]))
     if grow:

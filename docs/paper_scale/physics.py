@@ -197,9 +197,9 @@ def collapse_section(collapse: dict) -> list[str]:
         "| model | chi2 | dof | chi2/dof |",
         "|---|---|---|---|",
         f"| one curve for all Z (collapse) | {c['chi2_collapse']:.1f} | {c['dof_collapse']} "
-        f"| {c['chi2_collapse'] / c['dof_collapse']:.2f} |",
+        f"| {c['chi2_dof_collapse']:.2f} |",
         f"| one curve per Z line | {c['chi2_per_line']:.1f} | {c['dof_per_line']} "
-        f"| {c['chi2_per_line'] / c['dof_per_line'] if c['dof_per_line'] else float('nan'):.2f} |",
+        f"| {c['chi2_dof_per_line']:.2f} |",
         "",
         f"Separate lines improve chi2 by {c['delta_chi2']:.1f} for {c['delta_dof']} more "
         f"parameters: p = {c['p_value']:.2g} that one curve is enough with the errors as "
