@@ -2,7 +2,7 @@
 # Collect a finished campaign's committed record into docs/paper_scale/ (issue 12, item 7):
 #   docs/paper_scale/collect.sh RESULTS_DIR
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
-# docs/paper_scale/tables/, the figures fig1, phase_diagram and rlp, and writes
+# docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
 # (force_balance.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
 set -euo pipefail
@@ -11,7 +11,12 @@ out=docs/paper_scale
 test -f "$results/tables/paper_comparison.csv" || { echo "$results: campaign not finished (no tables/paper_comparison.csv)" >&2; exit 1; }
 mkdir -p "$out/tables"
 cp "$results"/tables/*.csv "$results"/tables/*.json "$out/tables/"
-for fig in fig1 phase_diagram rlp; do cp "$results/figures/$fig.png" "$out/$fig.png"; done
+# var(W_n) per packing and n is the one large table (~7 MB at 54 packings of 10^4 grains):
+# committed gzipped (pandas reads fluctuations.csv.gz as it is)
+gzip -9nf "$out/tables/fluctuations.csv"
+for fig in phase_diagram rlp; do cp "$results/figures/$fig.png" "$out/$fig.png"; done
+# fig1 is the README's figure: resized as docs/fig1.png is (docs/README.md)
+python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').convert('RGB').resize((1500, 900)).quantize(128).save('$out/fig1.png', optimize=True)"
 python3 "$out/physics.py" "$results" > "$out/physics.md.tmp" && mv "$out/physics.md.tmp" "$out/physics.md"
 python3 "$out/crystallinity.py" "$results" > "$out/crystallinity.md.tmp" && mv "$out/crystallinity.md.tmp" "$out/crystallinity.md"
 python3 "$out/force_balance.py" "$results" > "$out/force_balance.md.tmp" && mv "$out/force_balance.md.tmp" "$out/force_balance.md"
