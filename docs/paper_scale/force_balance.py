@@ -14,8 +14,8 @@ grain. For every finished mu = 0 packing of RESULTS_DIR this reports, next to p*
 - <|F_i|> / (p d^2) over all grains, the quantity of the deck's force-balance criterion
   (jamming.f_tol, added after this campaign was made).
 
-Contacts and rattlers follow rule characterise (normal force > jamming.force_tol <f_n>,
-iterative removal below 4 contacts; ``analysis.packing.remove_rattlers``). This is a study
+Contacts and rattlers are those of rule characterise, with the criteria its
+``characterise.json`` records (``analysis.packing.remove_rattlers``). This is a study
 script beside the workflow, not a step.
 """
 
@@ -28,15 +28,13 @@ import pandas as pd
 from analysis.io import read_json, read_packing
 from analysis.packing import net_normal_force, remove_rattlers
 
-FORCE_TOL = 1e-6  # the schema's jamming.force_tol, as recorded in every characterise.json
-MIN_CONTACTS = 4  # frictionless: d + 1
 
-
-def imbalance(packing) -> tuple[np.ndarray, np.ndarray]:
-    """(|F_i| / <f_n> of the non-rattlers, keep mask) of one frictionless packing."""
+def imbalance(packing, criteria: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(|F_i| / <f_n> of the non-rattlers, keep mask) of one frictionless packing, with the
+    contact and rattler criteria rule characterise used (``characterise.json``)."""
     fn = packing.normal_force
-    carrying = fn > FORCE_TOL * fn.mean()
-    keep, _ = remove_rattlers(packing.contacts[carrying], packing.N, MIN_CONTACTS)
+    carrying = fn > criteria["force_tol"] * fn.mean()
+    keep, _ = remove_rattlers(packing.contacts[carrying], packing.N, criteria["min_contacts"])
     force = net_normal_force(packing)
     return np.linalg.norm(force[keep], axis=1) / fn[carrying].mean(), keep
 
@@ -46,10 +44,8 @@ def main(results_dir: str) -> None:
     rows = []
     for folder in sorted((root / "characterise").glob("mu0_*")):
         char = read_json(folder / "characterise.json")
-        if char["criteria"]["force_tol"] != FORCE_TOL:
-            raise SystemExit(f"{folder}: force_tol {char['criteria']['force_tol']} != {FORCE_TOL}")
         packing = read_packing(root / "packing" / folder.name)
-        rel, _ = imbalance(packing)
+        rel, _ = imbalance(packing, char["criteria"])
         scale = char["pressure"] * packing.mean_diameter**2  # p d^2, the deck's f_tol unit
         mean_f = np.linalg.norm(net_normal_force(packing), axis=1).mean() / scale
         rows.append(
