@@ -4,7 +4,7 @@
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
-# (force_balance.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
+# (force_balance.py), history.md (history.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
 set -euo pipefail
 results=${1:?usage: docs/paper_scale/collect.sh RESULTS_DIR}
 out=docs/paper_scale
@@ -20,5 +20,6 @@ python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').conve
 python3 "$out/physics.py" "$results" > "$out/physics.md.tmp" && mv "$out/physics.md.tmp" "$out/physics.md"
 python3 "$out/crystallinity.py" "$results" > "$out/crystallinity.md.tmp" && mv "$out/crystallinity.md.tmp" "$out/crystallinity.md"
 python3 "$out/force_balance.py" "$results" > "$out/force_balance.md.tmp" && mv "$out/force_balance.md.tmp" "$out/force_balance.md"
+python3 "$out/history.py" "$results" > "$out/history.md.tmp" && mv "$out/history.md.tmp" "$out/history.md"
 python3 benchmarks/campaign_cost.py "$results" > "$out/cost.md.tmp" && mv "$out/cost.md.tmp" "$out/cost.md"
 echo "collected $results into $out"

@@ -1,0 +1,214 @@
+"""Is sigma2 a function of (phi, Z) alone? The protocol history of the fluctuation densities.
+
+    python3 docs/paper_scale/history.py RESULTS_DIR > docs/paper_scale/history.md
+
+Reads RESULTS_DIR/tables/fluctuation_density.csv (sigma2 and its jackknife error per packing,
+rule fluctuation_tables), packings.csv (S_kmin and its error, rule homogeneity) and the
+equation of state's provenance (the sigma2 fit's degree). A study beside the workflow, not a
+step. It asks why the per-line ln sigma2 fits of the collapse test (Fig. 1b,
+analysis.eos.collapse_test) scatter more than their errors allow (chi2/dof ~ 2):
+
+1. **Are the jackknife errors too small?** At every state point with several seeds, the
+   chi2 of the seeds' sigma2 about their weighted mean, with the jackknife errors; pooled
+   over state points, chi2 / dof ~ 1 if the errors are right.
+2. **Or does sigma2 depend on the protocol at fixed (phi, Z)?** The per-line model
+   ln sigma2 = sum_k a_{line,k} (phi - 0.62)^k (degree 1-3, as the workflow's
+   ``fit_log_sigma2``: weighted least squares, sd of ln sigma2 = sigma2_err / sigma2), with
+   and without one additive offset per phi_i (phi_i = 0.4 the reference), shared by all lines.
+3. **Matched pairs:** packings of one mu whose phi differ by less than PAIR_DPHI but whose
+   phi_i differ, compared in sigma2 (Voronoi volumes) and in S_kmin (the structure factor,
+   an independent estimator of the same long-wave fluctuations).
+
+The weighted least squares with offsets is numpy's lstsq on the whitened design matrix: the
+workflow's fits (numpy.polyfit) have no shared-offset form.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from analysis.io import read_json
+
+PAIR_DPHI = 0.0015  # |phi_a - phi_b| below this: a matched pair (~ the seed scatter of phi)
+PHI_CENTRE = 0.62  # centre of the polynomials (only conditions the fit)
+DEGREES = (1, 2, 3)
+
+
+def _mu(mu: float) -> str:
+    return "inf" if np.isinf(mu) else f"{mu:g}"
+
+
+def seed_section(fd: pd.DataFrame) -> list[str]:
+    out = [
+        "## 1. Seed scatter against the jackknife errors",
+        "",
+        "| mu | Gamma | phi_i | seeds | phi | sigma2 | jackknife error | sd over seeds "
+        "| chi2 (dof) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    chi2 = dof = 0
+    for (mu, gamma, phi_i), s in fd.groupby(["mu", "Gamma", "phi_i"]):
+        if len(s) < 2:
+            continue
+        w = 1.0 / s.sigma2_err**2
+        mean = float(np.sum(w * s.sigma2) / np.sum(w))
+        c = float(np.sum(w * (s.sigma2 - mean) ** 2))
+        chi2, dof = chi2 + c, dof + len(s) - 1
+        out.append(
+            f"| {_mu(mu)} | {gamma:g} | {phi_i:g} | {len(s)} "
+            f"| {', '.join(f'{p:.4f}' for p in s.phi)} "
+            f"| {', '.join(f'{v:.4f}' for v in s.sigma2)} "
+            f"| {', '.join(f'{v:.4f}' for v in s.sigma2_err)} "
+            f"| {s.sigma2.std(ddof=1):.4f} | {c:.2f} ({len(s) - 1}) |"
+        )
+    if dof == 0:
+        return out + ["", "No state point has several seeds.", ""]
+    out += [
+        "",
+        f"Pooled: chi2 = {chi2:.2f} on {dof} dof, chi2/dof = {chi2 / dof:.2f}; "
+        f"P(chi2 <= this) = {stats.chi2.cdf(chi2, dof):.3f}, "
+        f"P(chi2 >= this) = {stats.chi2.sf(chi2, dof):.3f}. "
+        "chi2/dof below 1 means the seeds scatter less than the jackknife errors say.",
+        "",
+    ]
+    return out
+
+
+def offset_fit(fd: pd.DataFrame, degree: int, with_offsets: bool):
+    """Per-line polynomial in phi of ln sigma2, plus one offset per phi_i (not the lowest).
+
+    Returns (chi2, dof, offsets: {phi_i: (value, error)}); the errors are from the unscaled
+    covariance (sigma2_err taken as right).
+    """
+    y = np.log(fd.sigma2.to_numpy())
+    sd = (fd.sigma2_err / fd.sigma2).to_numpy()
+    x = fd.phi.to_numpy() - PHI_CENTRE
+    cols = []
+    for mu in sorted(fd.mu.unique()):
+        on = (fd.mu == mu).to_numpy().astype(float)
+        deg = min(degree, fd.phi[fd.mu == mu].nunique() - 1)
+        cols += [on * x**k for k in range(deg + 1)]
+    levels = sorted(fd.phi_i.unique())[1:] if with_offsets else []
+    cols += [(fd.phi_i == v).to_numpy().astype(float) for v in levels]
+    a = np.array(cols).T / sd[:, None]
+    coef, *_ = np.linalg.lstsq(a, y / sd, rcond=None)
+    chi2 = float(np.sum((a @ coef - y / sd) ** 2))
+    cov = np.linalg.inv(a.T @ a)
+    k0 = len(cols) - len(levels)
+    offsets = {v: (coef[k0 + j], np.sqrt(cov[k0 + j, k0 + j])) for j, v in enumerate(levels)}
+    return chi2, len(y) - a.shape[1], offsets
+
+
+def offset_section(fd: pd.DataFrame, degree_used: int | None) -> list[str]:
+    ref = min(fd.phi_i)
+    out = [
+        "## 2. Per-line fits of ln sigma2(phi), with and without an offset per phi_i",
+        "",
+        f"Offsets are in ln sigma2, against phi_i = {ref:g}, shared by every line. "
+        + (f"The campaign's equation of state uses degree {degree_used}." if degree_used else ""),
+        "",
+        "| degree | offsets | chi2 | dof | chi2/dof | p | "
+        + " | ".join(f"offset phi_i = {v:g}" for v in sorted(fd.phi_i.unique())[1:])
+        + " |",
+        "|---|---|---|---|---|---|" + "---|" * (fd.phi_i.nunique() - 1),
+    ]
+    for degree in DEGREES:
+        for with_offsets in (False, True):
+            chi2, dof, offs = offset_fit(fd, degree, with_offsets)
+            cells = [
+                f"{offs[v][0]:+.3f} +- {offs[v][1]:.3f}" if v in offs else ""
+                for v in sorted(fd.phi_i.unique())[1:]
+            ]
+            out.append(
+                f"| {degree} | {'yes' if with_offsets else 'no'} | {chi2:.1f} | {dof} "
+                f"| {chi2 / dof:.2f} | {stats.chi2.sf(chi2, dof):.2g} | " + " | ".join(cells) + " |"
+            )
+    out += [
+        "",
+        "Per packing, the pulls of the degree-1 fit without offsets "
+        "((ln sigma2 - fit) / sd), averaged by phi_i:",
+        "",
+        "| phi_i | packings | mean pull | pulls > 0 |",
+        "|---|---|---|---|",
+    ]
+    pulls = []
+    for mu in sorted(fd.mu.unique()):
+        s = fd[fd.mu == mu]
+        fit = np.polyfit(s.phi, np.log(s.sigma2), 1, w=s.sigma2 / s.sigma2_err)
+        pulls.append((np.log(s.sigma2) - np.polyval(fit, s.phi)) / (s.sigma2_err / s.sigma2))
+    fd = fd.assign(pull=pd.concat(pulls))
+    for phi_i, s in fd.groupby("phi_i"):
+        above = int((s.pull > 0).sum())
+        out.append(f"| {phi_i:g} | {len(s)} | {s.pull.mean():+.2f} | {above} of {len(s)} |")
+    return out + [""]
+
+
+def pair_section(fd: pd.DataFrame) -> list[str]:
+    out = [
+        f"## 3. Matched pairs: one mu, |phi_a - phi_b| < {PAIR_DPHI}, different phi_i",
+        "",
+        "z = (a - b) / sqrt(err_a^2 + err_b^2); S_kmin errors from rule homogeneity.",
+        "",
+        "| mu | a: phi_i, Gamma | b: phi_i, Gamma | phi a, b | Z a, b | sigma2 a, b | z(sigma2) "
+        "| S_kmin a, b | z(S_kmin) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    zs, zk = {}, {}  # by (phi_i a, phi_i b)
+    for mu, s in fd.groupby("mu"):
+        rows = list(s.sort_values("phi").itertuples())
+        for i, a in enumerate(rows):
+            for b in rows[i + 1 :]:
+                if a.phi_i == b.phi_i or abs(a.phi - b.phi) >= PAIR_DPHI:
+                    continue
+                a_, b_ = (a, b) if a.phi_i < b.phi_i else (b, a)
+                z1 = (a_.sigma2 - b_.sigma2) / np.hypot(a_.sigma2_err, b_.sigma2_err)
+                z2 = (a_.S_kmin - b_.S_kmin) / np.hypot(a_.S_kmin_err, b_.S_kmin_err)
+                zs.setdefault((a_.phi_i, b_.phi_i), []).append(z1)
+                zk.setdefault((a_.phi_i, b_.phi_i), []).append(z2)
+                out.append(
+                    f"| {_mu(mu)} | {a_.phi_i:g}, {a_.Gamma:g} | {b_.phi_i:g}, {b_.Gamma:g} "
+                    f"| {a_.phi:.4f}, {b_.phi:.4f} | {a_.Z:.3f}, {b_.Z:.3f} "
+                    f"| {a_.sigma2:.4f}, {b_.sigma2:.4f} | {z1:+.2f} "
+                    f"| {a_.S_kmin:.4f}, {b_.S_kmin:.4f} | {z2:+.2f} |"
+                )
+    if not zs:
+        return out + ["", "No matched pairs.", ""]
+    out += ["", "a is the lower phi_i. Combined per pair of phi_i (Stouffer, sum z / sqrt(n)):", ""]
+    for key in sorted(zs):
+        n = len(zs[key])
+        out.append(
+            f"- phi_i {key[0]:g} against {key[1]:g}: z(sigma2) = "
+            f"{np.sum(zs[key]) / np.sqrt(n):+.2f}, z(S_kmin) = {np.sum(zk[key]) / np.sqrt(n):+.2f}"
+            f" ({n} pair{'s' if n > 1 else ''})"
+        )
+    return out + [""]
+
+
+def main(results: Path) -> None:
+    tables = results / "tables"
+    fd = pd.read_csv(tables / "fluctuation_density.csv")
+    pk = pd.read_csv(tables / "packings.csv")[["id", "S_kmin_err"]]
+    fd = fd.merge(pk, left_on="sp", right_on="id", how="left", validate="one_to_one")
+    fd["mu"] = fd.mu.astype(float)
+    prov = tables / "equation_of_state.csv.provenance.json"
+    degree = None
+    if prov.exists():
+        degree = read_json(prov).get("config", {}).get("degree")
+    lines = [
+        f"# Is sigma2 a function of (phi, Z) alone? ({results.name}, {len(fd)} packings)",
+        "",
+        "Made by `python3 docs/paper_scale/history.py RESULTS_DIR` from "
+        "`tables/fluctuation_density.csv` and `tables/packings.csv` (see its docstring).",
+        "",
+    ]
+    lines += seed_section(fd) + offset_section(fd, degree) + pair_section(fd)
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: python3 docs/paper_scale/history.py RESULTS_DIR")
+    main(Path(sys.argv[1]))
