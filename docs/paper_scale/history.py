@@ -1,4 +1,4 @@
-"""Is sigma2 a function of (phi, Z) alone? The protocol history of the fluctuation densities.
+"""Is sigma2 a function of (phi, Z) alone? The protocol history of sigma2 and of Z.
 
     python3 docs/paper_scale/history.py RESULTS_DIR > docs/paper_scale/history.md
 
@@ -18,6 +18,10 @@ analysis.eos.collapse_test) scatter more than their errors allow (chi2/dof ~ 2):
 3. **Matched pairs:** packings of one mu whose phi differ by less than PAIR_DPHI but whose
    phi_i differ, compared in sigma2 (Voronoi volumes) and in S_kmin (the structure factor,
    an independent estimator of the same long-wave fluctuations).
+4. **Z against the final pressure.** A line of "constant Z" is one mu; its packings stop at
+   different p* (the jamming criterion's window). Per mu: Z against p*^(1/3) (Hertz:
+   Z - Z_J ~ (phi - phi_J)^(1/2) and p ~ (phi - phi_J)^(3/2)), by scipy's linregress, with
+   the Spearman rank correlation, Z extrapolated to p* -> 0 and the residual scatter.
 
 The weighted least squares with offsets is numpy's lstsq on the whitened design matrix: the
 workflow's fits (numpy.polyfit) have no shared-offset form.
@@ -187,11 +191,34 @@ def pair_section(fd: pd.DataFrame) -> list[str]:
     return out + [""]
 
 
+def pressure_section(pk: pd.DataFrame) -> list[str]:
+    out = [
+        "## 4. Z against the final pressure p*, per mu",
+        "",
+        "| mu | packings | p* range | Z range | Spearman(p*, Z) | dZ / d(p*^(1/3)) "
+        "| Z at p* -> 0 | Z sd | residual sd |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for mu, s in pk.groupby("mu"):
+        x = s.pstar.to_numpy() ** (1.0 / 3.0)
+        fit = stats.linregress(x, s.Z)
+        rho = stats.spearmanr(s.pstar, s.Z).statistic
+        resid = s.Z - (fit.intercept + fit.slope * x)
+        out.append(
+            f"| {_mu(mu)} | {len(s)} | {s.pstar.min():.2g}-{s.pstar.max():.2g} "
+            f"| {s.Z.min():.3f}-{s.Z.max():.3f} | {rho:+.2f} | {fit.slope:.1f} +- {fit.stderr:.1f} "
+            f"| {fit.intercept:.3f} +- {fit.intercept_stderr:.3f} | {s.Z.std(ddof=1):.3f} "
+            f"| {resid.std(ddof=2):.3f} |"
+        )
+    return out + [""]
+
+
 def main(results: Path) -> None:
     tables = results / "tables"
     fd = pd.read_csv(tables / "fluctuation_density.csv")
-    pk = pd.read_csv(tables / "packings.csv")[["id", "S_kmin_err"]]
-    fd = fd.merge(pk, left_on="sp", right_on="id", how="left", validate="one_to_one")
+    pk = pd.read_csv(tables / "packings.csv")
+    pk["mu"] = pk.mu.astype(float)
+    fd = fd.merge(pk[["id", "S_kmin_err"]], left_on="sp", right_on="id", validate="one_to_one")
     fd["mu"] = fd.mu.astype(float)
     prov = tables / "equation_of_state.csv.provenance.json"
     degree = None
@@ -205,6 +232,7 @@ def main(results: Path) -> None:
         "",
     ]
     lines += seed_section(fd) + offset_section(fd, degree) + pair_section(fd)
+    lines += pressure_section(pk)
     print("\n".join(lines))
 
 
