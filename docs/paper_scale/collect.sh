@@ -20,6 +20,7 @@ python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').conve
 python3 "$out/physics.py" "$results" > "$out/physics.md.tmp" && mv "$out/physics.md.tmp" "$out/physics.md"
 python3 "$out/crystallinity.py" "$results" > "$out/crystallinity.md.tmp" && mv "$out/crystallinity.md.tmp" "$out/crystallinity.md"
 python3 "$out/force_balance.py" "$results" > "$out/force_balance.md.tmp" && mv "$out/force_balance.md.tmp" "$out/force_balance.md"
-python3 "$out/history.py" "$results" > "$out/history.md.tmp" && mv "$out/history.md.tmp" "$out/history.md"
+# history.md adds the further seeds of history_seeds/ (its README: how they were made)
+python3 "$out/history.py" "$results" "$out/history_seeds" > "$out/history.md.tmp" && mv "$out/history.md.tmp" "$out/history.md"
 python3 benchmarks/campaign_cost.py "$results" > "$out/cost.md.tmp" && mv "$out/cost.md.tmp" "$out/cost.md"
 echo "collected $results into $out"

@@ -1,6 +1,6 @@
 """Is sigma2 a function of (phi, Z) alone? The protocol history of sigma2 and of Z.
 
-    python3 docs/paper_scale/history.py RESULTS_DIR > docs/paper_scale/history.md
+    python3 docs/paper_scale/history.py RESULTS_DIR [MORE_SEEDS_DIR ...] > history.md
 
 Reads RESULTS_DIR/tables/fluctuation_density.csv (sigma2 and its jackknife error per packing,
 rule fluctuation_tables), packings.csv (S_kmin and its error, rule homogeneity) and the
@@ -15,13 +15,18 @@ analysis.eos.collapse_test) scatter more than their errors allow (chi2/dof ~ 2):
    ln sigma2 = sum_k a_{line,k} (phi - 0.62)^k (degree 1-3, as the workflow's
    ``fit_log_sigma2``: weighted least squares, sd of ln sigma2 = sigma2_err / sigma2), with
    and without one additive offset per phi_i (phi_i = 0.4 the reference), shared by all lines.
-3. **Matched pairs:** packings of one mu whose phi differ by less than PAIR_DPHI but whose
-   phi_i differ, compared in sigma2 (Voronoi volumes) and in S_kmin (the structure factor,
-   an independent estimator of the same long-wave fluctuations).
+3. **Matched pairs:** state points (seed means) of one mu whose phi differ by less than
+   PAIR_DPHI but whose phi_i differ, compared in sigma2 (Voronoi volumes) and in S_kmin
+   (the structure factor, an independent estimator of the same long-wave fluctuations).
 4. **Z against the final pressure.** A line of "constant Z" is one mu; its packings stop at
    different p* (the jamming criterion's window). Per mu: Z against p*^(1/3) (Hertz:
    Z - Z_J ~ (phi - phi_J)^(1/2) and p ~ (phi - phi_J)^(3/2)), by scipy's linregress, with
    the Spearman rank correlation, Z extrapolated to p* -> 0 and the residual scatter.
+
+MORE_SEEDS_DIR: results_dirs of further seeds of the campaign's state points (same
+protocol; their tables fluctuation_density.csv and packings.csv), added to sections 1 and 3.
+Every packing of one phi_i and seed starts from the same gas, so one seed per phi_i cannot
+tell the phi_i from the gas realisation; further seeds can.
 
 The weighted least squares with offsets is numpy's lstsq on the whitened design matrix: the
 workflow's fits (numpy.polyfit) have no shared-offset form.
@@ -150,45 +155,56 @@ def offset_section(fd: pd.DataFrame, degree_used: int | None) -> list[str]:
     return out + [""]
 
 
+def state_points(fd: pd.DataFrame) -> pd.DataFrame:
+    """One row per (mu, Gamma, phi_i): the seed means of phi, Z, sigma2 and S_kmin, with the
+    error of each mean: sd / sqrt(seeds) over several seeds, the one packing's error
+    (jackknife, rule homogeneity) for one seed."""
+    rows = []
+    for (mu, gamma, phi_i), s in fd.groupby(["mu", "Gamma", "phi_i"]):
+        n = len(s)
+        row = {"mu": mu, "Gamma": gamma, "phi_i": phi_i, "seeds": n}
+        for col in ("phi", "Z", "sigma2", "S_kmin"):
+            row[col] = s[col].mean()
+        for col in ("sigma2", "S_kmin"):
+            row[f"{col}_err"] = (
+                s[col].std(ddof=1) / np.sqrt(n) if n > 1 else s[f"{col}_err"].iloc[0]
+            )
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def pair_section(fd: pd.DataFrame) -> list[str]:
     out = [
         f"## 3. Matched pairs: one mu, |phi_a - phi_b| < {PAIR_DPHI}, different phi_i",
         "",
-        "z = (a - b) / sqrt(err_a^2 + err_b^2); S_kmin errors from rule homogeneity.",
+        "State points (seed means; the error of a mean is sd / sqrt(seeds) over several "
+        "seeds, the jackknife error for one). z = (a - b) / sqrt(err_a^2 + err_b^2).",
         "",
-        "| mu | a: phi_i, Gamma | b: phi_i, Gamma | phi a, b | Z a, b | sigma2 a, b | z(sigma2) "
-        "| S_kmin a, b | z(S_kmin) |",
+        "| mu | a: phi_i, Gamma, seeds | b: phi_i, Gamma, seeds | phi a, b | Z a, b "
+        "| sigma2 a, b | z(sigma2) | S_kmin a, b | z(S_kmin) |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    zs, zk = {}, {}  # by (phi_i a, phi_i b)
-    for mu, s in fd.groupby("mu"):
+    found = False
+    for mu, s in state_points(fd).groupby("mu"):
         rows = list(s.sort_values("phi").itertuples())
         for i, a in enumerate(rows):
             for b in rows[i + 1 :]:
                 if a.phi_i == b.phi_i or abs(a.phi - b.phi) >= PAIR_DPHI:
                     continue
+                found = True
                 a_, b_ = (a, b) if a.phi_i < b.phi_i else (b, a)
                 z1 = (a_.sigma2 - b_.sigma2) / np.hypot(a_.sigma2_err, b_.sigma2_err)
                 z2 = (a_.S_kmin - b_.S_kmin) / np.hypot(a_.S_kmin_err, b_.S_kmin_err)
-                zs.setdefault((a_.phi_i, b_.phi_i), []).append(z1)
-                zk.setdefault((a_.phi_i, b_.phi_i), []).append(z2)
                 out.append(
-                    f"| {_mu(mu)} | {a_.phi_i:g}, {a_.Gamma:g} | {b_.phi_i:g}, {b_.Gamma:g} "
+                    f"| {_mu(mu)} | {a_.phi_i:g}, {a_.Gamma:g}, {a_.seeds} "
+                    f"| {b_.phi_i:g}, {b_.Gamma:g}, {b_.seeds} "
                     f"| {a_.phi:.4f}, {b_.phi:.4f} | {a_.Z:.3f}, {b_.Z:.3f} "
                     f"| {a_.sigma2:.4f}, {b_.sigma2:.4f} | {z1:+.2f} "
                     f"| {a_.S_kmin:.4f}, {b_.S_kmin:.4f} | {z2:+.2f} |"
                 )
-    if not zs:
+    if not found:
         return out + ["", "No matched pairs.", ""]
-    out += ["", "a is the lower phi_i. Combined per pair of phi_i (Stouffer, sum z / sqrt(n)):", ""]
-    for key in sorted(zs):
-        n = len(zs[key])
-        out.append(
-            f"- phi_i {key[0]:g} against {key[1]:g}: z(sigma2) = "
-            f"{np.sum(zs[key]) / np.sqrt(n):+.2f}, z(S_kmin) = {np.sum(zk[key]) / np.sqrt(n):+.2f}"
-            f" ({n} pair{'s' if n > 1 else ''})"
-        )
-    return out + [""]
+    return out + ["", "a is the lower phi_i.", ""]
 
 
 def pressure_section(pk: pd.DataFrame) -> list[str]:
@@ -213,14 +229,26 @@ def pressure_section(pk: pd.DataFrame) -> list[str]:
     return out + [""]
 
 
-def main(results: Path) -> None:
+def load(results: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(fluctuation_density rows with S_kmin_err, packings.csv) of one results_dir."""
     tables = results / "tables"
     fd = pd.read_csv(tables / "fluctuation_density.csv")
     pk = pd.read_csv(tables / "packings.csv")
     pk["mu"] = pk.mu.astype(float)
     fd = fd.merge(pk[["id", "S_kmin_err"]], left_on="sp", right_on="id", validate="one_to_one")
     fd["mu"] = fd.mu.astype(float)
-    prov = tables / "equation_of_state.csv.provenance.json"
+    return fd, pk
+
+
+def main(results: Path, extras: list[Path]) -> None:
+    fd, pk = load(results)
+    more = [load(e)[0] for e in extras]
+    fd_all = pd.concat([fd, *more], ignore_index=True)
+    if fd_all.sp.duplicated().any():
+        sys.exit(
+            f"packings in more than one results_dir: {sorted(fd_all.sp[fd_all.sp.duplicated()])}"
+        )
+    prov = results / "tables" / "equation_of_state.csv.provenance.json"
     degree = None
     if prov.exists():
         degree = read_json(prov).get("config", {}).get("degree")
@@ -231,12 +259,19 @@ def main(results: Path) -> None:
         "`tables/fluctuation_density.csv` and `tables/packings.csv` (see its docstring).",
         "",
     ]
-    lines += seed_section(fd) + offset_section(fd, degree) + pair_section(fd)
+    if extras:
+        lines += [
+            f"Sections 1 and 3 add the {len(fd_all) - len(fd)} packings of "
+            + ", ".join(f"`{e.name}`" for e in extras)
+            + " (more seeds of the same protocol); sections 2 and 4 are the campaign's alone.",
+            "",
+        ]
+    lines += seed_section(fd_all) + offset_section(fd, degree) + pair_section(fd_all)
     lines += pressure_section(pk)
     print("\n".join(lines))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: python3 docs/paper_scale/history.py RESULTS_DIR")
-    main(Path(sys.argv[1]))
+    if len(sys.argv) < 2:
+        sys.exit("usage: python3 docs/paper_scale/history.py RESULTS_DIR [MORE_SEEDS_DIR ...]")
+    main(Path(sys.argv[1]), [Path(a) for a in sys.argv[2:]])
