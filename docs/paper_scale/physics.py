@@ -35,7 +35,7 @@ def _yes(ok: bool) -> str:
     return "**yes**" if ok else "**no**"
 
 
-def gas_section(pk: pd.DataFrame) -> list[str]:
+def gas_section(pk: pd.DataFrame, summary: list) -> list[str]:
     rows = pk[(pk.phi_i == 0.4) & (pk.gas == "fluid")]
     rel = rows.gas_S_kmin / GAS_S_KMIN - 1.0
     ok = bool((rel.abs() <= GAS_S_KMIN_TOL).all()) and len(rows) > 0
@@ -52,10 +52,12 @@ def gas_section(pk: pd.DataFrame) -> list[str]:
             f"| {r.gas_snapshots} | {100 * (r.gas_S_kmin / GAS_S_KMIN - 1):+.0f} % |"
         )
     out += ["", f"Met: {_yes(ok)} ({len(rows)} packings from {len(seeds)} gases).", ""]
+    measured = ", ".join(f"{v:.4f}" for v in seeds.gas_S_kmin)
+    summary.append(("fluid gas at phi_i = 0.4: S_kmin within 30 % of 0.04", measured, ok))
     return out
 
 
-def plateau_section(pk: pd.DataFrame) -> list[str]:
+def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
     p = pk.plateau.to_numpy()
     frac = float(np.mean(p <= PLATEAU_MAX))
     qs = np.quantile(p, [0.0, 0.25, 0.5, 0.75, 1.0])
@@ -69,16 +71,25 @@ def plateau_section(pk: pd.DataFrame) -> list[str]:
         "| its plateau |",
         "|---|---|---|---|---|---|---|",
     ]
-    loosest_ok = True
+    loosest_ok, loosest = True, []
     for mu, g in pk.groupby("mu"):
         lo = g.loc[g.phi.idxmin()]
         loosest_ok &= bool(lo.plateau <= PLATEAU_MAX)
+        loosest.append(f"{_mu_label(mu)}: {lo.plateau:.2f}")
         out.append(
             f"| {_mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
             f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
             f"| {lo.phi:.4f} | {lo.plateau:.2f} |"
         )
     above = pk[pk.plateau > PLATEAU_MAX].sort_values("plateau", ascending=False)
+    summary.append(
+        (
+            "plateau <= 1.15 on >= 90 % of packings and on the loosest of every mu",
+            f"{100 * frac:.0f} % ({int((p <= PLATEAU_MAX).sum())} of {len(p)}; median "
+            f"{qs[2]:.2f}, max {qs[4]:.2f}); loosest: {', '.join(loosest)}",
+            frac >= PLATEAU_FRACTION and loosest_ok,
+        )
+    )
     out += [
         "",
         f"Met: {_yes(frac >= PLATEAU_FRACTION and loosest_ok)} "
@@ -97,7 +108,7 @@ def plateau_section(pk: pd.DataFrame) -> list[str]:
     return out
 
 
-def mu0_section(pk: pd.DataFrame) -> list[str]:
+def mu0_section(pk: pd.DataFrame, summary: list) -> list[str]:
     g = pk[pk.mu == 0].sort_values(["phi_i", "Gamma", "seed"])
     out = [
         "## 3. mu = 0: phi in [0.634, 0.642] and Z in [5.9, 6.1] for every Gamma and phi_i",
@@ -113,10 +124,20 @@ def mu0_section(pk: pd.DataFrame) -> list[str]:
         )
     ok_phi, ok_z = bool(in_phi.all()), bool(in_z.all())
     out += ["", f"Met: phi {_yes(ok_phi)}, Z {_yes(ok_z)} ({len(g)} packings).", ""]
+    for name, col, ok, inside in (("phi", g.phi, ok_phi, in_phi), ("Z", g.Z, ok_z, in_z)):
+        lo, hi = MU0_PHI if name == "phi" else MU0_Z
+        summary.append(
+            (
+                f"mu = 0: {name} in [{lo:g}, {hi:g}] for every Gamma and phi_i",
+                f"{int(inside.sum())} of {len(g)} ({col.min():.{4 if name == 'phi' else 3}f}-"
+                f"{col.max():.{4 if name == 'phi' else 3}f})",
+                ok,
+            )
+        )
     return out
 
 
-def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame) -> list[str]:
+def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame, summary: list) -> list[str]:
     """rlp.csv, and the workflow's own comparison of phi_RLP with the paper's
     (paper_comparison.csv, analysis.steps.report: the paper's value and error live there)."""
     out = [
@@ -139,10 +160,20 @@ def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame) -> list[str]:
         f"{row.note}.",
         "",
     ]
+    summary.append(
+        (
+            f"phi_RLP(Gamma -> 0) at mu = inf against the paper's {row.paper:g}",
+            f"{row.ours:.4f} +- {row.ours_err:.4f} (stat) +- {row.ours_sys:.4f} (sys): "
+            f"{row.deviation:+.4f}, {row.deviation_sigma:.1f} sigma",
+            bool(row.agrees),
+        )
+    )
     return out
 
 
-def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list[str]:
+def span_section(
+    pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame, summary: list
+) -> list[str]:
     out = [
         "## 5. Every frictional Z line spans >= 80 % of [phi_RLP(Z), 0.634] with packings",
         "",
@@ -153,11 +184,12 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
         "| mu | Z | phi_RLP | loosest phi | densest phi | span | X at loosest phi | met |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    all_ok = True
+    all_ok, spans = True, []
     for mu, g in pk[pk.mu > 0].groupby("mu"):
         r = rlp[rlp.mu == mu]
         if not len(r):
             out.append(f"| {_mu_label(mu)} | | no rlp fit | | | | | no |")
+            spans.append(f"{_mu_label(mu)}: no rlp fit")
             all_ok = False
             continue
         phi_rlp = float(r.phi_rlp.iloc[0])
@@ -167,6 +199,7 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
                 f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | no rlp fit | {lo:.4f} | {hi:.4f} "
                 "| | | no |"
             )
+            spans.append(f"{_mu_label(mu)}: no rlp fit")
             all_ok = False
             continue
         covered = max(0.0, min(hi, PHI_RCP_LINE_END) - max(lo, phi_rlp))
@@ -175,15 +208,25 @@ def span_section(pk: pd.DataFrame, rlp: pd.DataFrame, eos: pd.DataFrame) -> list
         x_lo = float(line.X.iloc[0]) if len(line) else float("nan")
         ok = span >= SPAN_MIN and np.isinf(x_lo)
         all_ok &= ok
+        spans.append(
+            f"{_mu_label(mu)}: {100 * span:.0f} %{'' if np.isinf(x_lo) else ' (X finite)'}"
+        )
         out.append(
             f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | {phi_rlp:.4f} | {lo:.4f} | {hi:.4f} "
             f"| {100 * span:.0f} % | {x_lo:g} at {line.phi.iloc[0]:.4f} | {'yes' if ok else 'no'} |"
         )
     out += ["", f"Met: {_yes(all_ok)}.", ""]
+    summary.append(
+        (
+            "every frictional Z line spans >= 80 % of [phi_RLP, 0.634], X -> inf at its RLP end",
+            ", ".join(spans),
+            all_ok,
+        )
+    )
     return out
 
 
-def collapse_section(collapse: dict) -> list[str]:
+def collapse_section(collapse: dict, summary: list) -> list[str]:
     """The collapse test of rule equation_of_state (analysis.eos.collapse_test), as recorded
     in its provenance and written on fig1b."""
     c = collapse
@@ -210,6 +253,15 @@ def collapse_section(collapse: dict) -> list[str]:
         "| mu | packings | mean residual of ln sigma2 from the one curve | its error |",
         "|---|---|---|---|",
     ]
+    summary.append(
+        (
+            "Fig. 1b: the fluctuation densities collapse onto one curve",
+            f"chi2/dof {c['chi2_dof_collapse']:.2f} (one curve) against "
+            f"{c['chi2_dof_per_line']:.2f} (per line); p = {c['p_value']:.2g} as given, "
+            f"{c['p_value_scaled']:.2g} scaled; {c['verdict']}",
+            c["collapses"],
+        )
+    )
     for r in c["lines"]:
         out.append(
             f"| {_mu_label(float(r['mu']))} | {r['n']} | {r['mean_residual']:+.3f} "
@@ -233,12 +285,17 @@ def main(results_dir: str) -> None:
         f"N = {', '.join(str(n) for n in sorted(pk.N.unique()))}.",
         "",
     ]
-    lines += gas_section(pk)
-    lines += plateau_section(pk)
-    lines += mu0_section(pk)
-    lines += rlp_section(rlp, comparison)
-    lines += span_section(pk, rlp, eos)
-    lines += collapse_section(prov["sigma2_collapse"])
+    summary: list = []  # (criterion, measured, met: True, False or None = undecided)
+    body = gas_section(pk, summary)
+    body += plateau_section(pk, summary)
+    body += mu0_section(pk, summary)
+    body += rlp_section(rlp, comparison, summary)
+    body += span_section(pk, rlp, eos, summary)
+    body += collapse_section(prov["sigma2_collapse"], summary)
+    lines += ["## Summary", "", "| criterion | measured | met |", "|---|---|---|"]
+    met = {True: "yes", False: "no", None: "undecided"}
+    lines += [f"| {c} | {m} | {met[ok if ok is None else bool(ok)]} |" for c, m, ok in summary]
+    lines += [""] + body
     print("\n".join(lines))
 
 
