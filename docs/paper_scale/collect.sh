@@ -4,7 +4,7 @@
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
-# (force_balance.py), history.md (history.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
+# (force_balance.py), history.md (history.py), n_stability.md (n_stability.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
 set -euo pipefail
 results=${1:?usage: docs/paper_scale/collect.sh RESULTS_DIR}
 out=docs/paper_scale
@@ -22,5 +22,7 @@ python3 "$out/crystallinity.py" "$results" > "$out/crystallinity.md.tmp" && mv "
 python3 "$out/force_balance.py" "$results" > "$out/force_balance.md.tmp" && mv "$out/force_balance.md.tmp" "$out/force_balance.md"
 # history.md adds the further seeds of history_seeds/ (its README: how they were made)
 python3 "$out/history.py" "$results" "$out/history_seeds" > "$out/history.md.tmp" && mv "$out/history.md.tmp" "$out/history.md"
+# n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
+python3 "$out/n_stability.py" "$results" "$out/n3000" > "$out/n_stability.md.tmp" && mv "$out/n_stability.md.tmp" "$out/n_stability.md"
 python3 benchmarks/campaign_cost.py "$results" > "$out/cost.md.tmp" && mv "$out/cost.md.tmp" "$out/cost.md"
 echo "collected $results into $out"
