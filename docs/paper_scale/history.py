@@ -37,17 +37,15 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
 from scipy import stats
 
+from analysis.eos import fit_log_sigma2
 from analysis.io import read_json
 
 PAIR_DPHI = 0.0015  # |phi_a - phi_b| below this: a matched pair (~ the seed scatter of phi)
 PHI_CENTRE = 0.62  # centre of the polynomials (only conditions the fit)
 DEGREES = (1, 2, 3)
-
-
-def _mu(mu: float) -> str:
-    return "inf" if np.isinf(mu) else f"{mu:g}"
 
 
 def seed_section(fd: pd.DataFrame) -> list[str]:
@@ -67,7 +65,7 @@ def seed_section(fd: pd.DataFrame) -> list[str]:
         c = float(np.sum(w * (s.sigma2 - mean) ** 2))
         chi2, dof = chi2 + c, dof + len(s) - 1
         out.append(
-            f"| {_mu(mu)} | {gamma:g} | {phi_i:g} | {len(s)} "
+            f"| {mu_label(mu)} | {gamma:g} | {phi_i:g} | {len(s)} "
             f"| {', '.join(f'{p:.4f}' for p in s.phi)} "
             f"| {', '.join(f'{v:.4f}' for v in s.sigma2)} "
             f"| {', '.join(f'{v:.4f}' for v in s.sigma2_err)} "
@@ -146,8 +144,8 @@ def offset_section(fd: pd.DataFrame, degree_used: int | None) -> list[str]:
     pulls = []
     for mu in sorted(fd.mu.unique()):
         s = fd[fd.mu == mu]
-        fit = np.polyfit(s.phi, np.log(s.sigma2), 1, w=s.sigma2 / s.sigma2_err)
-        pulls.append((np.log(s.sigma2) - np.polyval(fit, s.phi)) / (s.sigma2_err / s.sigma2))
+        fit = fit_log_sigma2(s.phi.to_numpy(), s.sigma2.to_numpy(), s.sigma2_err.to_numpy(), 1)
+        pulls.append(np.log(s.sigma2 / fit(s.phi.to_numpy())) / (s.sigma2_err / s.sigma2))
     fd = fd.assign(pull=pd.concat(pulls))
     for phi_i, s in fd.groupby("phi_i"):
         above = int((s.pull > 0).sum())
@@ -196,7 +194,7 @@ def pair_section(fd: pd.DataFrame) -> list[str]:
                 z1 = (a_.sigma2 - b_.sigma2) / np.hypot(a_.sigma2_err, b_.sigma2_err)
                 z2 = (a_.S_kmin - b_.S_kmin) / np.hypot(a_.S_kmin_err, b_.S_kmin_err)
                 out.append(
-                    f"| {_mu(mu)} | {a_.phi_i:g}, {a_.Gamma:g}, {a_.seeds} "
+                    f"| {mu_label(mu)} | {a_.phi_i:g}, {a_.Gamma:g}, {a_.seeds} "
                     f"| {b_.phi_i:g}, {b_.Gamma:g}, {b_.seeds} "
                     f"| {a_.phi:.4f}, {b_.phi:.4f} | {a_.Z:.3f}, {b_.Z:.3f} "
                     f"| {a_.sigma2:.4f}, {b_.sigma2:.4f} | {z1:+.2f} "
@@ -221,7 +219,7 @@ def pressure_section(pk: pd.DataFrame) -> list[str]:
         rho = stats.spearmanr(s.pstar, s.Z).statistic
         resid = s.Z - (fit.intercept + fit.slope * x)
         out.append(
-            f"| {_mu(mu)} | {len(s)} | {s.pstar.min():.2g}-{s.pstar.max():.2g} "
+            f"| {mu_label(mu)} | {len(s)} | {s.pstar.min():.2g}-{s.pstar.max():.2g} "
             f"| {s.Z.min():.3f}-{s.Z.max():.3f} | {rho:+.2f} | {fit.slope:.1f} +- {fit.stderr:.1f} "
             f"| {fit.intercept:.3f} +- {fit.intercept_stderr:.3f} | {s.Z.std(ddof=1):.3f} "
             f"| {resid.std(ddof=2):.3f} |"

@@ -23,12 +23,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
 
 KEYS = ["mu", "Gamma", "phi_i", "seed"]
-
-
-def _mu(mu: float) -> str:
-    return "inf" if np.isinf(mu) else f"{mu:g}"
 
 
 def load(results: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -51,8 +48,9 @@ def pair_table(large: pd.DataFrame, small: pd.DataFrame) -> list[str]:
     ]
     for r in both.sort_values(KEYS).itertuples():
         out.append(
-            f"| {_mu(r.mu)} | {r.Gamma:g} | {r.phi_i:g} | {r.seed} | {r.phi_l:.4f} | {r.phi_s:.4f} "
-            f"| {r.phi_l - r.phi_s:+.4f} | {r.Z_l:.3f} | {r.Z_s:.3f} | {r.Z_l - r.Z_s:+.3f} "
+            f"| {mu_label(r.mu)} | {r.Gamma:g} | {r.phi_i:g} | {r.seed} "
+            f"| {r.phi_l:.4f} | {r.phi_s:.4f} | {r.phi_l - r.phi_s:+.4f} "
+            f"| {r.Z_l:.3f} | {r.Z_s:.3f} | {r.Z_l - r.Z_s:+.3f} "
             f"| {r.plateau_l:.2f} | {r.plateau_s:.2f} | {r.S_kmin_l:.4f} | {r.S_kmin_s:.4f} |"
         )
     d_phi, d_z = both.phi_l - both.phi_s, both.Z_l - both.Z_s
@@ -80,7 +78,7 @@ def seed_table(large: pd.DataFrame, small: pd.DataFrame) -> list[str]:
             if len(s) < 2:
                 continue
             out.append(
-                f"| {_mu(mu)} | {gamma:g} | {phi_i:g} | {int(s.N.iloc[0])} | {len(s)} "
+                f"| {mu_label(mu)} | {gamma:g} | {phi_i:g} | {int(s.N.iloc[0])} | {len(s)} "
                 f"| {s.phi.mean():.4f} | {s.phi.std(ddof=1):.4f} | {s.Z.mean():.3f} "
                 f"| {s.Z.std(ddof=1):.3f} | {s.plateau.mean():.2f} |"
             )
@@ -100,9 +98,11 @@ def rlp_table(rlp_l: pd.DataFrame, rlp_s: pd.DataFrame, n_l: int, n_s: int) -> l
         diff = r.phi_rlp_l - r.phi_rlp_s
         sig = np.hypot(r.phi_rlp_err_l, r.phi_rlp_err_s)
         out.append(
-            f"| {_mu(r.mu)} | {r.phi_rlp_l:.4f} ({r.phi_rlp_err_l:.4f}, {r.phi_rlp_sys_l:.4f}) "
-            f"| {r.n_packings_l} | {r.phi_rlp_s:.4f} ({r.phi_rlp_err_s:.4f}, "
-            f"{r.phi_rlp_sys_s:.4f}) | {r.n_packings_s} | {diff:+.4f} | {diff / sig:+.1f} |"
+            f"| {mu_label(r.mu)} "
+            f"| {r.phi_rlp_l:.4f} ({r.phi_rlp_err_l:.4f}, {r.phi_rlp_sys_l:.4f}) "
+            f"| {r.n_packings_l} "
+            f"| {r.phi_rlp_s:.4f} ({r.phi_rlp_err_s:.4f}, {r.phi_rlp_sys_s:.4f}) "
+            f"| {r.n_packings_s} | {diff:+.4f} | {diff / sig:+.1f} |"
         )
     return out + [""]
 

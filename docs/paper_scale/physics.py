@@ -27,7 +27,8 @@ PHI_RCP_LINE_END = 0.634  # the dense end of every Z line
 SPAN_MIN = 0.8  # a frictional Z line spans >= 80 % of [phi_RLP, 0.634]
 
 
-def _mu_label(mu: float) -> str:
+def mu_label(mu: float) -> str:
+    """mu as the tables print it: %g, or inf (also read by history.py, n_stability.py)."""
     return "inf" if np.isinf(mu) else f"{mu:g}"
 
 
@@ -75,9 +76,9 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
     for mu, g in pk.groupby("mu"):
         lo = g.loc[g.phi.idxmin()]
         loosest_ok &= bool(lo.plateau <= PLATEAU_MAX)
-        loosest.append(f"{_mu_label(mu)}: {lo.plateau:.2f}")
+        loosest.append(f"{mu_label(mu)}: {lo.plateau:.2f}")
         out.append(
-            f"| {_mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
+            f"| {mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
             f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
             f"| {lo.phi:.4f} | {lo.plateau:.2f} |"
         )
@@ -148,7 +149,7 @@ def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame, summary: list) -> l
     ]
     for _, r in rlp.iterrows():
         out.append(
-            f"| {_mu_label(r.mu)} | {r.Z:.3f} | {r.phi_rlp:.4f} | {r.phi_rlp_err:.4f} "
+            f"| {mu_label(r.mu)} | {r.Z:.3f} | {r.phi_rlp:.4f} | {r.phi_rlp_err:.4f} "
             f"| {r.phi_rlp_sys:.4f} | {r.n_packings} | {r.Gamma_min:g} | {r.method} |"
         )
     row = comparison[comparison.quantity.str.startswith("phi_RLP")].iloc[0]
@@ -188,18 +189,18 @@ def span_section(
     for mu, g in pk[pk.mu > 0].groupby("mu"):
         r = rlp[rlp.mu == mu]
         if not len(r):
-            out.append(f"| {_mu_label(mu)} | | no rlp fit | | | | | no |")
-            spans.append(f"{_mu_label(mu)}: no rlp fit")
+            out.append(f"| {mu_label(mu)} | | no rlp fit | | | | | no |")
+            spans.append(f"{mu_label(mu)}: no rlp fit")
             all_ok = False
             continue
         phi_rlp = float(r.phi_rlp.iloc[0])
         lo, hi = g.phi.min(), g.phi.max()
         if not np.isfinite(phi_rlp):
             out.append(
-                f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | no rlp fit | {lo:.4f} | {hi:.4f} "
+                f"| {mu_label(mu)} | {r.Z.iloc[0]:.3f} | no rlp fit | {lo:.4f} | {hi:.4f} "
                 "| | | no |"
             )
-            spans.append(f"{_mu_label(mu)}: no rlp fit")
+            spans.append(f"{mu_label(mu)}: no rlp fit")
             all_ok = False
             continue
         covered = max(0.0, min(hi, PHI_RCP_LINE_END) - max(lo, phi_rlp))
@@ -208,11 +209,9 @@ def span_section(
         x_lo = float(line.X.iloc[0]) if len(line) else float("nan")
         ok = span >= SPAN_MIN and np.isinf(x_lo)
         all_ok &= ok
-        spans.append(
-            f"{_mu_label(mu)}: {100 * span:.0f} %{'' if np.isinf(x_lo) else ' (X finite)'}"
-        )
+        spans.append(f"{mu_label(mu)}: {100 * span:.0f} %{'' if np.isinf(x_lo) else ' (X finite)'}")
         out.append(
-            f"| {_mu_label(mu)} | {r.Z.iloc[0]:.3f} | {phi_rlp:.4f} | {lo:.4f} | {hi:.4f} "
+            f"| {mu_label(mu)} | {r.Z.iloc[0]:.3f} | {phi_rlp:.4f} | {lo:.4f} | {hi:.4f} "
             f"| {100 * span:.0f} % | {x_lo:g} at {line.phi.iloc[0]:.4f} | {'yes' if ok else 'no'} |"
         )
     out += ["", f"Met: {_yes(all_ok)}.", ""]
@@ -264,7 +263,7 @@ def collapse_section(collapse: dict, summary: list) -> list[str]:
     )
     for r in c["lines"]:
         out.append(
-            f"| {_mu_label(float(r['mu']))} | {r['n']} | {r['mean_residual']:+.3f} "
+            f"| {mu_label(float(r['mu']))} | {r['n']} | {r['mean_residual']:+.3f} "
             f"| {r['mean_residual_err']:.3f} |"
         )
     out.append("")
