@@ -17,12 +17,14 @@ gzip -9nf "$out/tables/fluctuations.csv"
 for fig in phase_diagram rlp; do cp "$results/figures/$fig.png" "$out/$fig.png"; done
 # fig1 is the README's figure: resized as docs/fig1.png is (docs/README.md)
 python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').convert('RGB').resize((1500, 900)).quantize(128).save('$out/fig1.png', optimize=True)"
-python3 "$out/physics.py" "$results" > "$out/physics.md.tmp" && mv "$out/physics.md.tmp" "$out/physics.md"
-python3 "$out/crystallinity.py" "$results" > "$out/crystallinity.md.tmp" && mv "$out/crystallinity.md.tmp" "$out/crystallinity.md"
-python3 "$out/force_balance.py" "$results" > "$out/force_balance.md.tmp" && mv "$out/force_balance.md.tmp" "$out/force_balance.md"
+# write NAME.md from a script's stdout, whole or not at all: render NAME SCRIPT ARGS...
+render() { local name=$1; shift; python3 "$@" > "$out/$name.md.tmp" && mv "$out/$name.md.tmp" "$out/$name.md"; }
+render physics "$out/physics.py" "$results"
+render crystallinity "$out/crystallinity.py" "$results"
+render force_balance "$out/force_balance.py" "$results"
 # history.md adds the further seeds of history_seeds/ (its README: how they were made)
-python3 "$out/history.py" "$results" "$out/history_seeds" > "$out/history.md.tmp" && mv "$out/history.md.tmp" "$out/history.md"
+render history "$out/history.py" "$results" "$out/history_seeds"
 # n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
-python3 "$out/n_stability.py" "$results" "$out/n3000" > "$out/n_stability.md.tmp" && mv "$out/n_stability.md.tmp" "$out/n_stability.md"
-python3 benchmarks/campaign_cost.py "$results" > "$out/cost.md.tmp" && mv "$out/cost.md.tmp" "$out/cost.md"
+render n_stability "$out/n_stability.py" "$results" "$out/n3000"
+render cost benchmarks/campaign_cost.py "$results"
 echo "collected $results into $out"
