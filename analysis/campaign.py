@@ -247,9 +247,14 @@ def _rule_fluctuation_window(config: dict) -> list[str]:
     return []
 
 
+def _same_Gamma(a: float, b: float) -> bool:
+    """Two rates are one entry of ``protocol.timestep_by_Gamma`` when equal to 1e-12 relative."""
+    return math.isclose(a, b, rel_tol=1e-12)
+
+
 def _rule_timestep_by_Gamma(config: dict) -> list[str]:
     gammas = [e["Gamma"] for e in config["protocol"]["timestep_by_Gamma"]]
-    dup = sorted({g for g in gammas if sum(math.isclose(g, h, rel_tol=1e-12) for h in gammas) > 1})
+    dup = sorted({g for g in gammas if sum(_same_Gamma(g, h) for h in gammas) > 1})
     if dup:
         return [
             f"config key 'protocol.timestep_by_Gamma': Gamma {', '.join(f'{g:g}' for g in dup)} "
@@ -341,9 +346,9 @@ def lammps_xmu(mu: float) -> float:
 
 def timestep(protocol: dict, Gamma: float) -> float:
     """MD timestep in t0 of a packing at rate Gamma: ``protocol.timestep_by_Gamma``'s entry
-    for that Gamma (equal to 1e-12 relative), else ``protocol.timestep``."""
+    for that Gamma (``_same_Gamma``), else ``protocol.timestep``."""
     for entry in protocol["timestep_by_Gamma"]:
-        if math.isclose(entry["Gamma"], Gamma, rel_tol=1e-12):
+        if _same_Gamma(entry["Gamma"], Gamma):
             return float(entry["timestep"])
     return float(protocol["timestep"])
 
