@@ -32,6 +32,7 @@ from analysis.campaign import (
     validate_config,
 )
 from analysis.steps.packing import PackingFailed, packing
+from tests.processes import default_sigint
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -66,6 +67,7 @@ def start(out: Path, work: Path) -> subprocess.Popen:
         stderr=subprocess.STDOUT,
         text=True,
         start_new_session=True,
+        preexec_fn=default_sigint,
         cwd=ROOT,
     )
 

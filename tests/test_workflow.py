@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 from analysis.io import read_json
+from tests.processes import default_sigint
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -174,10 +175,15 @@ def _packings_campaign(folder: Path) -> Path:
 
 
 def _start(folder: Path) -> subprocess.Popen:
+    """Start Snakemake in its own process group, as a terminal starts it."""
     cmd = [*SNAKEMAKE, "--cores", "1", "--snakefile", str(ROOT / "Snakefile")]
     cmd += ["--directory", str(folder), "my results/tables/packings.csv"]
     return subprocess.Popen(
-        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        preexec_fn=default_sigint,
     )
 
 
