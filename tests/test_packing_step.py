@@ -20,7 +20,11 @@ from analysis.packing import characterise, net_normal_force
 from analysis.steps.characterise import characterise as characterise_step
 from analysis.steps.characterise import characterise_criteria
 from analysis.steps.packing import (
+    DECK,
+    STAMP_EPOCH,
     PackingFailed,
+    deck_sha256,
+    deck_stamp,
     lammps_command,
     newest_checkpoint,
     packing,
@@ -168,6 +172,46 @@ def test_frictionless_tiny_packing_is_jammed(frictionless_run):
     assert thermo["step"].is_monotonic_increasing
     assert thermo["phi"].iloc[0] == pytest.approx(0.4)
     assert thermo["phi"].iloc[-1] == pytest.approx(s["phi"], rel=1e-6)
+
+
+def test_summary_names_the_deck_of_the_stamp(frictionless_run):
+    tmp, cfg, sp_id, sp, s = frictionless_run
+    digest = deck_sha256(DECK)
+    assert s["lammps"]["deck_sha256"] == digest
+    assert deck_stamp(tmp / "results", DECK).read_text().split()[0] == digest
+
+
+def test_deck_stamp_follows_the_text_of_the_deck_and_its_includes(tmp_path):
+    """Rewritten only when a file's text changes; dated 1970 unless a packing of the
+    results_dir was made with another deck, then now."""
+    deck_dir, results = tmp_path / "decks", tmp_path / "results"
+    deck_dir.mkdir()
+    (deck_dir / "jam.in").write_text("run 0\n")
+    (deck_dir / "gas_fluid.in").write_text("velocity all create 1 1\n")
+    deck = deck_dir / "jam.in"
+    stamp = deck_stamp(results, deck)
+    first = deck_sha256(deck)
+    assert stamp == results / "deck" / "deck.sha256"
+    assert stamp.read_text() == f"{first}  jam.in gas_fluid.in\n"
+    assert stamp.stat().st_mtime == STAMP_EPOCH  # no packing yet
+    # a fresh clone: same text, new dates -> the stamp is left alone
+    os.utime(deck_dir / "jam.in")
+    os.utime(deck_dir / "gas_fluid.in")
+    deck_stamp(results, deck)
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    # a packing made with this deck, then an edit of an include: the packing is out of date
+    made = results / "packing" / "mu0_Gamma1e-05_phii0.4_N10_seed1"
+    made.mkdir(parents=True)
+    (made / "summary.json").write_text(json.dumps({"lammps": {"deck_sha256": first}}))
+    (deck_dir / "gas_fluid.in").write_text("velocity all create 2 1\n")
+    before = time.time()
+    deck_stamp(results, deck)
+    assert stamp.read_text().split()[0] == deck_sha256(deck) != first
+    assert stamp.stat().st_mtime >= before - 1
+    # the edit undone: every packing is again up to date with the deck
+    (deck_dir / "gas_fluid.in").write_text("velocity all create 1 1\n")
+    deck_stamp(results, deck)
+    assert stamp.read_text().split()[0] == first and stamp.stat().st_mtime == STAMP_EPOCH
 
 
 def test_same_seed_same_packing(frictionless_run, tmp_path):

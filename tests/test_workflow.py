@@ -1,6 +1,7 @@
 """Workflow-level checks: lint, dry runs (default and SLURM profile), bad config, tiny run."""
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -225,3 +226,31 @@ def test_ctrl_c_then_plain_rerun_gives_the_same_packing(tmp_path):
                "my results/tables/packings.csv")  # fmt: skip
     jobs = [ln.split()[0] for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip()]
     assert "characterise" in jobs and "packings_table" in jobs and "packing" not in jobs
+
+
+def test_a_fresh_clone_resumes_and_an_edited_deck_reruns(tmp_path):
+    """A new checkout (every file dated now, no .snakemake/) finds a finished campaign up to
+    date; an edit of a gas include file of the deck reruns its packing, undoing it does not."""
+    campaign = _packings_campaign(tmp_path / "campaign")
+    assert _start(campaign).wait() == 0
+    clone = tmp_path / "clone"
+    clone.mkdir()
+    shutil.copy(ROOT / "Snakefile", clone)  # shutil.copy dates the copies now, as git does
+    for part in ("workflow", "lammps_inputs", "profiles"):
+        shutil.copytree(ROOT / part, clone / part, copy_function=shutil.copy)
+    shutil.rmtree(campaign / ".snakemake")
+    target = "my results/tables/packings.csv"
+
+    def planned() -> list[str]:
+        proc = smk("-n", "--snakefile", str(clone / "Snakefile"), "--directory", str(campaign),
+                   target)  # fmt: skip
+        out = proc.stdout + proc.stderr
+        return [ln.split()[1].rstrip(":") for ln in out.splitlines() if ln.startswith("rule ")]
+
+    assert planned() == []
+    gas = clone / "lammps_inputs" / "gas_fluid.in"
+    text = gas.read_text()
+    gas.write_text(text + "# an edit\n")
+    assert "packing" in planned()
+    gas.write_text(text)
+    assert planned() == []

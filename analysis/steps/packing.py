@@ -50,6 +50,7 @@ import pandas as pd
 from analysis.campaign import resolve_program
 from analysis.io import (
     STATE_POINT_COLUMNS,
+    atomic_output,
     atomic_write_csv,
     atomic_write_json,
     read_json,
@@ -255,6 +256,59 @@ def lammps_version(lammps_log: Path) -> str:
     return m.group(1) if m else "unknown"
 
 
+def deck_files(deck: Path = DECK) -> dict[str, str]:
+    """{file name: text} of the deck and of the gas include files beside it
+    (``lammps_inputs/gas_*.in``, sorted), the deck first: everything LAMMPS reads."""
+    deck = Path(deck)
+    files = {deck.name: deck.read_text()}
+    files.update({p.name: p.read_text() for p in sorted(deck.parent.glob("gas_*.in"))})
+    return files
+
+
+def deck_sha256(deck: Path = DECK) -> str:
+    """sha256 of the deck's text and its includes' (``deck_files``), concatenated in order:
+    the ``deck_sha256`` of every packing's summary.json and resume stamp."""
+    return hashlib.sha256("".join(deck_files(deck).values()).encode()).hexdigest()
+
+
+#: Date of a deck stamp where no packing says it was made with another deck (1 Jan 1970).
+STAMP_EPOCH = 0.0
+
+
+def deck_stamp(results_dir, deck: Path = DECK) -> Path:
+    """``{results_dir}/deck/deck.sha256``, the packing rule's input in place of the deck's date.
+
+    It holds ``deck_sha256(deck)`` and is rewritten only when the text of the deck or of its
+    includes changes. A rewritten stamp is dated now if some ``summary.json`` under
+    ``{results_dir}/packing`` names another ``deck_sha256`` (those packings, and with them
+    every packing older than the stamp, rerun), else ``STAMP_EPOCH`` (every packing is
+    up to date with the deck). So Snakemake reruns the packings after an edit of the deck,
+    and not after a fresh clone, which dates every file of the checkout now (Snakemake
+    compares modification times). Called when the workflow is parsed, dry runs included.
+    """
+    digest = deck_sha256(deck)
+    stamp = Path(results_dir) / "deck" / "deck.sha256"
+    text = f"{digest}  {' '.join(deck_files(deck))}\n"
+    if stamp.is_file() and stamp.read_text() == text:
+        return stamp
+    with atomic_output(stamp) as tmp:
+        tmp.write_text(text)
+        if not _packings_of_another_deck(Path(results_dir) / "packing", digest):
+            os.utime(tmp, (STAMP_EPOCH, STAMP_EPOCH))
+    return stamp
+
+
+def _packings_of_another_deck(packing_dir: Path, digest: str) -> bool:
+    for summary in packing_dir.glob("*/summary.json"):
+        try:
+            made_with = read_json(summary).get("lammps", {}).get("deck_sha256")
+        except (OSError, ValueError):
+            return True  # unreadable: let Snakemake decide by date
+        if made_with not in (None, digest):  # None: an imported packing, made elsewhere
+            return True
+    return False
+
+
 def packing(
     out_dir,
     work_dir,
@@ -272,10 +326,10 @@ def packing(
 
 
 def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck):
-    deck_text = Path(deck).read_text()
-    # The gas include files beside the deck (lammps_inputs/gas_*.in) are part of it.
-    includes = {p.name: p.read_text() for p in sorted(Path(deck).parent.glob("gas_*.in"))}
-    deck_hash = hashlib.sha256("".join([deck_text, *includes.values()]).encode()).hexdigest()
+    files = deck_files(deck)
+    deck_text = files.pop(Path(deck).name)
+    includes = files
+    deck_hash = deck_sha256(deck)
     ckpt = _prepare_work(work, resume_stamp(params, lammps, deck_hash))
     # LAMMPS re-reads its input file at every `jump SELF`: run a private copy, so that an
     # edit of lammps_inputs/ while a campaign runs cannot reach a running packing.

@@ -2,6 +2,13 @@
 
 from analysis.campaign import check_programs
 from analysis.steps.characterise import characterise_criteria
+from analysis.steps.packing import deck_stamp
+
+#: The LAMMPS deck; its gas include files (gas_*.in) sit beside it.
+DECK = Path(workflow.basedir) / "lammps_inputs" / "jam.in"
+#: The deck's sha256, rewritten only when the deck changes: packings rerun after an edit of
+#: the deck, not after a fresh clone (analysis.steps.packing.deck_stamp).
+DECK_STAMP = str(deck_stamp(RESULTS, DECK))
 
 
 onstart:
@@ -12,7 +19,10 @@ onstart:
 rule packing:
     """One jammed packing of the sweep: LAMMPS jam.in with the state point's -var values."""
     input:
-        deck=str(Path(workflow.basedir) / "lammps_inputs" / "jam.in"),
+        # the deck's date is not compared (a fresh clone dates it now); its text is, by the
+        # stamp (analysis.steps.packing.deck_stamp)
+        deck=ancient(str(DECK)),
+        deck_stamp=DECK_STAMP,
     output:
         dump=f"{RESULTS}/packing/{{sp}}/final.dump",
         contacts=f"{RESULTS}/packing/{{sp}}/contacts.dump",
