@@ -2,9 +2,11 @@
 
     python3 docs/paper_scale/n_stability.py RESULTS_LARGE RESULTS_SMALL > n_stability.md
 
-Each RESULTS_* is a results_dir with tables/packings.csv and tables/rlp.csv (rules
-packings_table and rlp), made with the same config but sweep.N (RESULTS_SMALL may sweep
-a subset of the state points). A study beside the workflow, not a step. Per mu:
+Each RESULTS_* is a results_dir with tables/packings.csv, tables/rlp.csv and
+tables/fluctuation_density.csv (rules packings_table, rlp and fluctuation_tables), made with
+the same config but sweep.N (RESULTS_SMALL may sweep a subset of the state points);
+RESULTS_LARGE also has tables/s_rcp.json and equation_of_state.csv's provenance. A study
+beside the workflow, not a step. Per mu:
 
 1. phi and Z of every state point (mu, Gamma, phi_i, seed) present at both N, and their
    differences; at the state point with several seeds, the seed mean and sd at each N;
@@ -13,6 +15,14 @@ a subset of the state points). A study beside the workflow, not a step. Per mu:
 3. phi_RLP of rule rlp at both N, with its statistical and systematic (beta) errors, and
    the difference in statistical sigma (the systematic one, the fixed beta, is common to
    both N and cancels in the difference to first order).
+
+4. the fluctuation density sigma2 (Fig. 1b) of every state point at both N, with its
+   jackknife error, and the pull (large minus small over the errors combined);
+5. X(phi) and s(phi) (Eqs. 1 and 2) from the state points the two campaigns share, at
+   each N: ``analysis.steps.equation_of_state.compute_equation_of_state`` with the large
+   campaign's equation_of_state config (its provenance) and its s(phi_RCP) at both N (the
+   Shannon stage was not run at the small N, so s is compared up to that common constant),
+   at three phi inside both lines' ranges.
 
 The differences are shown next to the seed scatter, the scale a one-seed difference has to
 be compared with.
@@ -24,6 +34,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
+
+from analysis.io import read_json
+from analysis.steps.equation_of_state import compute_equation_of_state
+from analysis.steps.s_rcp import read_s_rcp
 
 KEYS = ["mu", "Gamma", "phi_i", "seed"]
 
@@ -107,6 +121,108 @@ def rlp_table(rlp_l: pd.DataFrame, rlp_s: pd.DataFrame, n_l: int, n_s: int) -> l
     return out + [""]
 
 
+def sigma2_table(fd_l: pd.DataFrame, fd_s: pd.DataFrame, n_l: int, n_s: int) -> list[str]:
+    both = fd_l.merge(fd_s, on=KEYS, suffixes=("_l", "_s"), validate="one_to_one")
+    pull = (both.sigma2_l - both.sigma2_s) / np.hypot(both.sigma2_err_l, both.sigma2_err_s)
+    out = [
+        f"## 4. Fluctuation density sigma2 at both N: {len(both)} state points",
+        "",
+        f"| mu | Gamma | phi_i | seed | sigma2 {n_l} | sigma2 {n_s} | ratio | pull "
+        f"| plateau {n_l} | plateau {n_s} |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    both["pull"] = pull
+    for r in both.sort_values(KEYS).itertuples():
+        z = r.pull
+        out.append(
+            f"| {mu_label(r.mu)} | {r.Gamma:g} | {r.phi_i:g} | {r.seed} "
+            f"| {r.sigma2_l:.5f} +- {r.sigma2_err_l:.5f} "
+            f"| {r.sigma2_s:.5f} +- {r.sigma2_err_s:.5f} "
+            f"| {r.sigma2_l / r.sigma2_s:.2f} | {z:+.1f} | {r.plateau_l:.2f} | {r.plateau_s:.2f} |"
+        )
+    ratio = both.sigma2_l / both.sigma2_s
+    out += [
+        "",
+        f"Pulls: mean {pull.mean():+.2f}, sd {pull.std(ddof=1):.2f}, chi2/dof "
+        f"{float((pull**2).mean()):.2f} on {len(pull)} (1 if sigma2 does not depend on N and "
+        f"the errors are right); |pull| > 2 at {int((pull.abs() > 2).sum())}. Ratio "
+        f"sigma2({n_l}) / sigma2({n_s}): median {ratio.median():.2f}, range "
+        f"{ratio.min():.2f}-{ratio.max():.2f}.",
+        "",
+    ]
+    return out
+
+
+def eos_at(fd: pd.DataFrame, record: dict, cfg: dict) -> pd.DataFrame:
+    table, _ = compute_equation_of_state(fd, record, None, **cfg)
+    return table
+
+
+def eos_table(fd_l, fd_s, record, cfg, n_l: int, n_s: int) -> list[str]:
+    shared = fd_l.merge(fd_s[KEYS], on=KEYS)
+    eos_l, eos_s = eos_at(shared, record, cfg), eos_at(fd_s, record, cfg)
+    out = [
+        f"## 5. X and s from the {len(shared)} shared state points at both N",
+        "",
+        f"equation_of_state config of the large campaign: `{cfg}`; s(phi_RCP) = "
+        f"{record['value']:.3f} at both N. Errors: statistical (bootstrap) and systematic "
+        "(`X_sys`, `s_sys` of the table; the errors of s(phi_RCP), common to both N, are "
+        "taken out of s's); the difference in units of the two statistical errors "
+        "combined, then of all four.",
+        "",
+        f"| mu | phi_RLP {n_l} | phi_RLP {n_s} | phi | X {n_l} | X {n_s} | d X / err "
+        f"| d X / (err + sys) | s {n_l} | s {n_s} | d s / err | d s / (err + sys) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    pulls, pulls_sys = [], []
+    for mu in sorted(set(eos_l.mu) & set(eos_s.mu)):
+        a = eos_l[(eos_l.mu == mu) & ~eos_l.extrapolated & np.isfinite(eos_l.X)]
+        b = eos_s[(eos_s.mu == mu) & ~eos_s.extrapolated & np.isfinite(eos_s.X)]
+        lo, hi = max(a.phi.min(), b.phi.min()), min(a.phi.max(), b.phi.max())
+        if not lo < hi:
+            out.append(f"| {mu_label(mu)} | no common range | | | | | | |")
+            continue
+        cols = ("X", "X_err", "X_sys", "s", "s_err", "s_sys")
+        for phi in lo + (hi - lo) * np.array([0.25, 0.5, 0.75]):
+            va = {k: np.interp(phi, a.phi, a[k]) for k in cols}
+            vb = {k: np.interp(phi, b.phi, b[k]) for k in cols}
+            # s(phi_RCP)'s errors are common to both N: they cancel in d s.
+            for v in (va, vb):
+                v["s_err"] = np.sqrt(max(v["s_err"] ** 2 - record["stat_err"] ** 2, 0.0))
+                v["s_sys"] = np.sqrt(max(v["s_sys"] ** 2 - record["sys_err"] ** 2, 0.0))
+            z = {}
+            for q in ("X", "s"):
+                d = va[q] - vb[q]
+                with np.errstate(divide="ignore"):  # mu = 0's s error: 0 without s(phi_RCP)'s
+                    z[q] = d / np.hypot(va[f"{q}_err"], vb[f"{q}_err"])
+                z[q + "sys"] = d / np.sqrt(sum(v[f"{q}_{e}"] ** 2 for v in (va, vb)
+                                               for e in ("err", "sys")))  # fmt: skip
+            if mu > 0:  # the mu = 0 line: below
+                pulls += [z["X"], z["s"]]
+                pulls_sys += [z["Xsys"], z["ssys"]]
+            out.append(
+                f"| {mu_label(mu)} | {a.phi_rlp.iloc[0]:.4f} | {b.phi_rlp.iloc[0]:.4f} "
+                f"| {phi:.4f} | {va['X']:.3g} +- {va['X_err']:.2g} (sys {va['X_sys']:.2g}) "
+                f"| {vb['X']:.3g} +- {vb['X_err']:.2g} (sys {vb['X_sys']:.2g}) "
+                f"| {z['X']:+.1f} | {z['Xsys']:+.1f} "
+                f"| {va['s']:.3f} +- {va['s_err']:.3f} | {vb['s']:.3f} +- {vb['s_err']:.3f} "
+                f"| {z['s']:+.1f} | {z['ssys']:+.1f} |"
+            )
+    pulls, pulls_sys = np.abs(pulls), np.abs(pulls_sys)
+    out += [
+        "",
+        f"Over the {len(pulls) // 2} phi of the frictional lines: |d| / err median "
+        f"{np.median(pulls):.1f}, max {pulls.max():.1f}; |d| / (err + sys) median "
+        f"{np.median(pulls_sys):.1f}, max {pulls_sys.max():.1f} (errors added in quadrature; "
+        "the three phi of a line share their packings, so they are not independent). The "
+        "mu = 0 line spans only its packings' phi, from its lowest to phi_RCP (the mean): "
+        "there s is s(phi_RCP) to within 0.003 at both N, and its error without that of "
+        "s(phi_RCP) is below 0.0005, so its pulls in s measure nothing.",
+        "",
+    ]
+    return out
+
+
 def main(large_dir: Path, small_dir: Path) -> None:
     (pk_l, rlp_l), (pk_s, rlp_s) = load(large_dir), load(small_dir)
     n_l, n_s = int(pk_l.N.iloc[0]), int(pk_s.N.iloc[0])
@@ -118,6 +234,15 @@ def main(large_dir: Path, small_dir: Path) -> None:
         "",
     ]
     lines += pair_table(pk_l, pk_s) + seed_table(pk_l, pk_s) + rlp_table(rlp_l, rlp_s, n_l, n_s)
+    fd_l, fd_s = (
+        pd.read_csv(d / "tables" / "fluctuation_density.csv") for d in (large_dir, small_dir)
+    )
+    for fd in (fd_l, fd_s):
+        fd["mu"] = fd.mu.astype(float)
+    lines += sigma2_table(fd_l, fd_s, n_l, n_s)
+    record = read_s_rcp(large_dir / "tables" / "s_rcp.json")
+    cfg = read_json(large_dir / "tables" / "equation_of_state.csv.provenance.json")["config"]
+    lines += eos_table(fd_l, fd_s, record, cfg, n_l, n_s)
     print("\n".join(lines))
 
 
