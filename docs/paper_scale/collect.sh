@@ -4,7 +4,9 @@
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
-# (force_balance.py), history.md (history.py), n_stability.md (n_stability.py) and cost.md (benchmarks/campaign_cost.py). Run from the repository root.
+# (force_balance.py), history.md (history.py), n_stability.md (n_stability.py),
+# sigma2_form.md (sigma2_form.py) and cost.md (benchmarks/campaign_cost.py). Run from the
+# repository root.
 set -euo pipefail
 results=${1:?usage: docs/paper_scale/collect.sh RESULTS_DIR}
 out=docs/paper_scale
@@ -26,5 +28,6 @@ render force_balance "$out/force_balance.py" "$results"
 render history "$out/history.py" "$results" "$out/history_seeds"
 # n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
 render n_stability "$out/n_stability.py" "$results" "$out/n3000"
+render sigma2_form "$out/sigma2_form.py" "$results"
 render cost benchmarks/campaign_cost.py "$results"
 echo "collected $results into $out"
