@@ -563,3 +563,16 @@ def test_no_extensive_packing_gives_empty_table_not_a_crash(tmp_path, caplog):
     for step, name in ((fig1c, "fig1c.png"), (fig1d, "fig1d.png")):
         step(out, tmp_path / name)
         assert (tmp_path / name).stat().st_size > 1000
+
+
+def test_too_flexible_sigma2_form_is_refused_naming_the_keys():
+    """A per-line cubic through four zigzag densities, extrapolated to phi_RCP, overflows:
+    the step says which line and which config keys, instead of failing in the quadrature."""
+    flu = synthetic_table([(1.0, 4.6, 0.55, 0.56)], exp_sigma2(), n_per_line=4)
+    flu["sigma2"] = np.exp([-4.0, 4.0, -4.0, 4.0])
+    flu["sigma2_err"] = 0.01 * flu["sigma2"]
+    with pytest.raises(ValueError, match=r"line mu=1: the fit of the sigma2 model") as err:
+        run(flu, sigma2_model="per_line", degree=3, n_boot=0)
+    assert "equation_of_state.degree" in str(err.value)
+    table, _ = run(flu, sigma2_model="per_line", degree=1, n_boot=0)  # a line: fine
+    assert np.isfinite(table["X"].iloc[1:]).all()

@@ -178,6 +178,22 @@ def _phi_rcp(mode, fluctuations, phi_rcp):
     return float(phi_rcp), "value"
 
 
+def _check_model_on_grid(values, info, cfg, what: str) -> None:
+    """The sigma2 model must be finite and > 0 on the line's whole grid, [phi_RLP, phi_RCP]:
+    name the config keys when a too flexible form leaves it there (values: (..., G))."""
+    bad = ~np.all(np.isfinite(values) & (values > 0), axis=-1)
+    if np.any(bad):
+        n_bad = int(np.sum(bad))
+        raise ValueError(
+            f"equation_of_state: line mu={info['mu']:g}: {what}"
+            f"{f' ({n_bad} of {bad.size})' if bad.ndim else ''} of the sigma2 model "
+            f"(sigma2_model={cfg['sigma2_model']}, degree={cfg['degree']}) is not finite and "
+            f"positive on [phi_RLP, phi_RCP] = [{info['phi_rlp']:.4f}, {info['phi_rcp']:.4f}]:"
+            f" the form is too flexible for the line's {info['n_fitted']} packings; lower "
+            "equation_of_state.degree or use sigma2_model: collapse"
+        )
+
+
 def _integrate(lines, grids, phi, s2, s2e, line, cfg, phi_rcps, rng=None):
     """Central X, ds per line (and bootstrap replicas when rng is given)."""
     n_lines = len(lines)
@@ -187,12 +203,18 @@ def _integrate(lines, grids, phi, s2, s2e, line, cfg, phi_rcps, rng=None):
         if grid is None:
             out.append(None)
             continue
-        out.append(eos.eos_on_grid(grid, fits[k](grid), phi_rcps[k]))
+        with np.errstate(over="ignore"):  # an overflow is reported by the check
+            on_grid = fits[k](grid)
+        _check_model_on_grid(on_grid, lines[k], cfg, "the fit")
+        out.append(eos.eos_on_grid(grid, on_grid, phi_rcps[k]))
     boot = None
     if rng is not None and cfg["n_boot"] > 0:
         boot = eos.bootstrap_sigma2(
             phi, s2, s2e, line, grids, cfg["sigma2_model"], cfg["degree"], cfg["n_boot"], rng
         )
+        for k, values in enumerate(boot):
+            if values is not None:
+                _check_model_on_grid(values, lines[k], cfg, "a bootstrap refit")
     return fits, out, boot
 
 
