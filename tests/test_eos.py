@@ -15,6 +15,7 @@ from analysis.io import atomic_write_json
 from analysis.steps.equation_of_state import (
     EOS_COLUMNS,
     STEP_KEYS,
+    alternative_forms,
     compute_equation_of_state,
     equation_of_state,
     fig1c,
@@ -576,3 +577,28 @@ def test_too_flexible_sigma2_form_is_refused_naming_the_keys():
     assert "equation_of_state.degree" in str(err.value)
     table, _ = run(flu, sigma2_model="per_line", degree=1, n_boot=0)  # a line: fine
     assert np.isfinite(table["X"].iloc[1:]).all()
+
+
+def test_form_systematic_is_the_spread_over_the_alternative_forms():
+    """X_form, s_form = max |difference| from the other sigma2_model and from degree + 1;
+    zero (to rounding) on data that every form fits exactly."""
+    parts = [
+        synthetic_table([LINES[0]], exp_sigma2(a=-4.0)),
+        synthetic_table([LINES[1]], exp_sigma2(a=-5.0)),
+    ]
+    flu = pd.concat(parts, ignore_index=True)
+    assert alternative_forms("collapse", 1) == [("per_line", 1), ("collapse", 2)]
+    col, prov = run(flu, sigma2_model="collapse", n_boot=0)
+    per, _ = run(flu, sigma2_model="per_line", n_boot=0)
+    col2, _ = run(flu, sigma2_model="collapse", degree=2, n_boot=0)
+    assert prov["sigma2_forms"] == {"used": ["per_line, degree 1", "collapse, degree 2"],
+                                    "failed": {}}  # fmt: skip
+    for q in ("X", "s"):
+        spread = np.maximum(np.abs(col[q] - per[q]), np.abs(col[q] - col2[q]))
+        ok = np.isfinite(col[q])
+        np.testing.assert_allclose(col[f"{q}_form"][ok], spread[ok], rtol=1e-9, atol=1e-12)
+        assert (col[f"{q}_form"][ok] > 0).any()  # the lines differ: the forms do too
+    exact, _ = run(synthetic_table(LINES, exp_sigma2()), n_boot=0)
+    ok = np.isfinite(exact["X"])
+    assert (exact["X_form"][ok] <= 1e-6 * exact["X"][ok]).all()
+    assert (exact["s_form"] <= 1e-6).all()

@@ -2,8 +2,8 @@
 the phi_RLP(Gamma -> 0) figure of the ``rlp`` step.
 
 The first two take an ``Axes`` and the table of ``analysis.steps.equation_of_state``
-(columns ``mu, Z, phi, X, X_err, s, s_err`` and optionally ``X_sys``, ``s_sys``,
-``extrapolated``) and return the ``Axes``. One curve per Z(mu) line with a +-1 sd band
+(columns ``mu, Z, phi, X, X_err, s, s_err`` and optionally ``X_sys``, ``s_sys``, ``X_form``,
+``s_form``, ``extrapolated``) and return the ``Axes``. One curve per Z(mu) line with a +-1 sd band
 (statistical) and, where a systematic is given, a lighter band of statistical and systematic
 errors combined; where the sigma2 model is extrapolated beyond the line's packings the curve
 is dashed. A line of a single row (the RCP point of the frictionless line) is a marker.
@@ -49,18 +49,19 @@ def _measured(rows):
     return np.ones(len(rows), dtype=bool)
 
 
-def _total(rows, err_col, sys_col):
-    err = rows[err_col].to_numpy(float)
-    if sys_col not in rows:
+def _total(rows, err_col, *sys_cols):
+    """err (+) every systematic column present, in quadrature; None if none is > 0."""
+    err = np.nan_to_num(rows[err_col].to_numpy(float))
+    parts = [rows[c].to_numpy(float) for c in sys_cols if c in rows]
+    parts = [p for p in parts if np.any(np.isfinite(p) & (p > 0))]
+    if not parts:
         return None
-    sys = rows[sys_col].to_numpy(float)
-    if not np.any(np.isfinite(sys) & (sys > 0)):
-        return None
-    return np.hypot(np.nan_to_num(err), np.nan_to_num(sys))
+    return np.sqrt(err**2 + sum(np.nan_to_num(p) ** 2 for p in parts))
 
 
 def plot_compactivity(ax, eos_df):
-    """phi against X (log X axis), one curve per Z, band X +- X_err (and +- X_err (+) X_sys).
+    """phi against X (log X axis), one curve per Z, band X +- X_err (and +- X_err (+) X_sys
+    (+) X_form).
     Returns ``ax``."""
     for label, colour, rows in _lines(eos_df):
         X = rows["X"].to_numpy(float)
@@ -73,7 +74,7 @@ def plot_compactivity(ax, eos_df):
         meas = _measured(rows) & ok
         ax.plot(X[ok], phi[ok], color=colour, lw=0.8, ls="--")
         ax.plot(np.where(meas, X, np.nan), phi, color=colour, lw=1.6, label=label)
-        total = _total(rows, "X_err", "X_sys")
+        total = _total(rows, "X_err", "X_sys", "X_form")
         for err, alpha in ((rows["X_err"].to_numpy(float), 0.25), (total, 0.1)):
             if err is None:
                 continue
@@ -89,7 +90,8 @@ def plot_compactivity(ax, eos_df):
 
 
 def plot_entropy(ax, eos_df):
-    """s against phi, one curve per Z, band s +- s_err (and +- s_err (+) s_sys). Returns ``ax``."""
+    """s against phi, one curve per Z, band s +- s_err (and +- s_err (+) s_sys (+) s_form).
+    Returns ``ax``."""
     for label, colour, rows in _lines(eos_df):
         s = rows["s"].to_numpy(float)
         phi = rows["phi"].to_numpy(float)
@@ -100,7 +102,7 @@ def plot_entropy(ax, eos_df):
         meas = _measured(rows)
         ax.plot(phi, s, color=colour, lw=0.8, ls="--")
         ax.plot(phi, np.where(meas, s, np.nan), color=colour, lw=1.6, label=label)
-        total = _total(rows, "s_err", "s_sys")
+        total = _total(rows, "s_err", "s_sys", "s_form")
         for err, alpha in ((rows["s_err"].to_numpy(float), 0.25), (total, 0.1)):
             if err is None:
                 continue

@@ -46,6 +46,11 @@ grid from phi_RLP to max(largest phi of the line, phi_RCP) for every Z(mu) line.
 sigma2 model is extrapolated there). X is infinite at phi_RLP, where X_err is NaN. X_err,
 s_err are bootstrap half-widths of the central 68 % interval (``analysis.eos.bootstrap_sigma2``),
 conditional on phi_RLP and phi_RCP; s_err includes the statistical error of s(phi_RCP).
+X_sys, s_sys: the non-extensive packings at sigma2_nmax against their window sigma2 (s_sys
+with the systematic error of s(phi_RCP)). X_form, s_form: the form of the sigma2 model, a
+choice, not a measurement: max |X(form) - X| over the other ``sigma2_model`` at the same
+degree and the same model at ``degree`` + 1 (``alternative_forms``; an alternative that fails
+is left out and named in the provenance; NaN where none is left).
 The provenance JSON beside the table records the fits, the limits and where they came from,
 and every packing left out of the fit.
 """
@@ -86,6 +91,8 @@ EOS_COLUMNS = [
     "s",
     "s_err",
     "s_sys",
+    "X_form",
+    "s_form",
     "extrapolated",
     "phi_rlp",
     "phi_rlp_source",
@@ -192,6 +199,13 @@ def _check_model_on_grid(values, info, cfg, what: str) -> None:
             f" the form is too flexible for the line's {info['n_fitted']} packings; lower "
             "equation_of_state.degree or use sigma2_model: collapse"
         )
+
+
+def alternative_forms(sigma2_model: str, degree: int) -> list[tuple[str, int]]:
+    """The sigma2 forms whose spread is X_form, s_form: the other model at ``degree``, and
+    ``sigma2_model`` at ``degree`` + 1."""
+    other = next(m for m in eos.SIGMA2_MODELS if m != sigma2_model)
+    return [(other, int(degree)), (sigma2_model, int(degree) + 1)]
 
 
 def _integrate(lines, grids, phi, s2, s2e, line, cfg, phi_rcps, rng=None):
@@ -344,6 +358,16 @@ def compute_equation_of_state(
         _, shifted, _ = _integrate(
             sub, grids, phi_all[idx], alt[idx], used_err[idx], line, cfg, rcps
         )
+    forms, forms_failed = {}, {}
+    for m, d in alternative_forms(sigma2_model, degree):
+        try:
+            forms[(m, d)] = _integrate(
+                sub, grids, phi_all[idx], used[idx], used_err[idx], line,
+                {**cfg, "sigma2_model": m, "degree": d}, rcps,
+            )[1]  # fmt: skip
+        except ValueError as err:
+            forms_failed[f"{m}, degree {d}"] = str(err)
+            log.warning("sigma2 form %s, degree %d left out of X_form: %s", m, d, err)
     s0, s0_stat = float(s_rcp["value"]), float(s_rcp["stat_err"])
     s0_sys = float(s_rcp["sys_err"]) if math.isfinite(float(s_rcp["sys_err"])) else 0.0
     s_rcp_boot = s0 + s0_stat * rng.standard_normal(n_boot)
@@ -356,7 +380,8 @@ def compute_equation_of_state(
             if grid is None:  # the RCP point
                 tables.append(pd.DataFrame([{**common, "phi": info["phi_max"], "X": np.nan,
                     "X_err": np.nan, "X_sys": np.nan, "s": s0, "s_err": s0_stat,
-                    "s_sys": s0_sys, "extrapolated": False}]))  # fmt: skip
+                    "s_sys": s0_sys, "X_form": np.nan, "s_form": 0.0,
+                    "extrapolated": False}]))  # fmt: skip
                 continue
             inv_x, ds = central[j]
             X = 1.0 / inv_x
@@ -375,6 +400,12 @@ def compute_equation_of_state(
             else:
                 X_sys = np.where(np.isfinite(X), 0.0, np.nan)
                 s_sys = np.full(grid.size, s0_sys)
+            if forms:
+                X_form = np.max([np.abs(X - 1.0 / f[j][0]) for f in forms.values()], axis=0)
+                s_form = np.max([np.abs(ds - f[j][1]) for f in forms.values()], axis=0)
+                X_form[0] = np.nan  # X = inf at phi_RLP
+            else:
+                X_form = s_form = np.full(grid.size, np.nan)
             lo = info["phi_fit_min"] if math.isfinite(info["phi_fit_min"]) else np.inf
             hi = info["phi_fit_max"] if math.isfinite(info["phi_fit_max"]) else -np.inf
             tables.append(
@@ -388,6 +419,8 @@ def compute_equation_of_state(
                         "s": s0 + ds,
                         "s_err": s_err,
                         "s_sys": s_sys,
+                        "X_form": X_form,
+                        "s_form": s_form,
                         "extrapolated": (grid < lo - 1e-12) | (grid > hi + 1e-12),
                     }
                 )
@@ -421,8 +454,13 @@ def compute_equation_of_state(
             "(lognormal); X_err, s_err = half the central 68% interval; conditional on phi_RLP, "
             "phi_RCP; s_err includes stat_err of s(phi_RCP). X_sys, s_sys: non-extensive "
             "packings at sigma2_nmax against their window sigma2; s_sys adds sys_err of "
-            "s(phi_RCP) in quadrature (0 where not assessed)"
+            "s(phi_RCP) in quadrature (0 where not assessed). X_form, s_form: max |difference| "
+            "from the alternative sigma2 forms (sigma2_forms)"
         ),
+        "sigma2_forms": {
+            "used": [f"{m}, degree {d}" for m, d in forms],
+            "failed": forms_failed,
+        },
         "fit_collapse": fits[0].as_dict() if sigma2_model == "collapse" and fits else None,
         "sigma2_collapse": collapse,
         "lines": [info for info, _ in lines],

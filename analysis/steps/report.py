@@ -63,7 +63,8 @@ SYSTEMATICS = {
     "N": "finite size: change between the smallest and the largest N of the campaign",
     "extrapolation": "phi_rlp_sys of rlp.csv: exponent beta of phi_RLP + a Gamma^beta",
     "face_cut_growth": "sys_err of s_rcp.json: Voronoi face cut and cluster growth rule",
-    "window": "X_sys, s_sys of equation_of_state.csv: var/n at n ~ N/10 or the window fit",
+    "window": "X_sys, s_sys of equation_of_state.csv: var/n at n ~ N/10 or the window fit; "
+    "X_form, s_form: the form of the sigma2 fit",
     "grid": "half the phi spacing of the meso.csv grid at the value",
 }
 
@@ -154,13 +155,14 @@ def _s_rcp(t):
 
 def _trend(g, line) -> float:
     """+1 where s falls from the loosest to the densest phi of ``g`` beyond the error of that
-    difference, -1 where it rises beyond it, 0 else. The error of s(phi_RCP), common to every
-    phi of the line (``line``: all its rows; it is their smallest s_err, s_sys, reached at
-    phi_RCP), cancels in the difference and is taken out of both ends."""
+    difference (s_err, s_sys, s_form), -1 where it rises beyond it, 0 else. The error of
+    s(phi_RCP), common to every phi of the line (``line``: all its rows; it is their
+    smallest error of each kind, reached at phi_RCP), cancels in the difference and is taken
+    out of both ends."""
     g = g.sort_values("phi")
     diff = float(g["s"].iloc[0] - g["s"].iloc[-1])
     var = 0.0
-    for col in ("s_err", "s_sys"):
+    for col in ("s_err", "s_sys", "s_form"):
         if col not in g:
             continue
         common = float(np.nanmin(line[col])) if np.isfinite(line[col]).any() else 0.0
