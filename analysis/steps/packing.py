@@ -265,10 +265,11 @@ def deck_files(deck: Path = DECK) -> dict[str, str]:
     return files
 
 
-def deck_sha256(deck: Path = DECK) -> str:
-    """sha256 of the deck's text and its includes' (``deck_files``), concatenated in order:
-    the ``deck_sha256`` of every packing's summary.json and resume stamp."""
-    return hashlib.sha256("".join(deck_files(deck).values()).encode()).hexdigest()
+def deck_sha256(deck: Path = DECK, files: dict[str, str] | None = None) -> str:
+    """sha256 of the deck's text and its includes' (``deck_files``, or ``files`` already
+    read), concatenated in order: the ``deck_sha256`` of every summary.json and resume stamp."""
+    files = deck_files(deck) if files is None else files
+    return hashlib.sha256("".join(files.values()).encode()).hexdigest()
 
 
 #: Date of a deck stamp where no packing says it was made with another deck (1 Jan 1970).
@@ -286,9 +287,10 @@ def deck_stamp(results_dir, deck: Path = DECK) -> Path:
     and not after a fresh clone, which dates every file of the checkout now (Snakemake
     compares modification times). Called when the workflow is parsed, dry runs included.
     """
-    digest = deck_sha256(deck)
+    files = deck_files(deck)
+    digest = deck_sha256(files=files)
     stamp = Path(results_dir) / "deck" / "deck.sha256"
-    text = f"{digest}  {' '.join(deck_files(deck))}\n"
+    text = f"{digest}  {' '.join(files)}\n"
     if stamp.is_file() and stamp.read_text() == text:
         return stamp
     with atomic_output(stamp) as tmp:
@@ -327,9 +329,9 @@ def packing(
 
 def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck):
     files = deck_files(deck)
+    deck_hash = deck_sha256(files=files)
     deck_text = files.pop(Path(deck).name)
     includes = files
-    deck_hash = deck_sha256(deck)
     ckpt = _prepare_work(work, resume_stamp(params, lammps, deck_hash))
     # LAMMPS re-reads its input file at every `jump SELF`: run a private copy, so that an
     # edit of lammps_inputs/ while a campaign runs cannot reach a running packing.
