@@ -22,7 +22,10 @@ beside the workflow, not a step. Per mu:
    each N: ``analysis.steps.equation_of_state.compute_equation_of_state`` with the large
    campaign's equation_of_state config (its provenance) and its s(phi_RCP) at both N (the
    Shannon stage was not run at the small N, so s is compared up to that common constant),
-   at three phi inside both lines' ranges.
+   at three phi inside both lines' ranges;
+6. where RESULTS_SMALL also has tables/shannon_entropy.csv (rule shannon_tables): the
+   Shannon entropy s of every state point at both N, and s(phi_RCP) from the mu = 0 state
+   points the two share, by ``analysis.eos.s_rcp_estimate`` (rule s_rcp's estimator).
 
 The differences are shown next to the seed scatter, the scale a one-seed difference has to
 be compared with.
@@ -35,6 +38,7 @@ import numpy as np
 import pandas as pd
 from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
 
+from analysis.eos import s_rcp_estimate
 from analysis.io import read_json
 from analysis.steps.equation_of_state import compute_equation_of_state
 from analysis.steps.s_rcp import read_s_rcp
@@ -223,6 +227,47 @@ def eos_table(fd_l, fd_s, record, cfg, n_l: int, n_s: int) -> list[str]:
     return out
 
 
+def shannon_table(sh_l: pd.DataFrame, sh_s: pd.DataFrame, n_l: int, n_s: int) -> list[str]:
+    both = sh_l.merge(sh_s, on=KEYS, suffixes=("_l", "_s"), validate="one_to_one")
+    both["pull"] = (both.s_l - both.s_s) / np.hypot(both.s_err_l, both.s_err_s)
+    out = [
+        f"## 6. Shannon entropy s at both N: {len(both)} state points",
+        "",
+        f"| mu | Gamma | phi_i | seed | s {n_l} | s {n_s} | d s | pull | s_sys {n_l} "
+        f"| s_sys {n_s} |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in both.sort_values(KEYS).itertuples():
+        out.append(
+            f"| {mu_label(r.mu)} | {r.Gamma:g} | {r.phi_i:g} | {r.seed} "
+            f"| {r.s_l:.3f} +- {r.s_err_l:.3f} | {r.s_s:.3f} +- {r.s_err_s:.3f} "
+            f"| {r.s_l - r.s_s:+.3f} | {r.pull:+.1f} | {r.s_sys_l:.3f} | {r.s_sys_s:.3f} |"
+        )
+    d = both.s_l - both.s_s
+    out += [
+        "",
+        f"d s (N = {n_l} minus {n_s}): mean {d.mean():+.3f}, sd {d.std(ddof=1):.3f}; pulls "
+        f"(statistical errors) mean {both.pull.mean():+.2f}, chi2/dof "
+        f"{float((both.pull**2).mean()):.2f} on {len(both)}.",
+        "",
+    ]
+    mu0 = both[both.mu == 0]
+    rows = []
+    for tag, n in (("l", n_l), ("s", n_s)):
+        v, stat, sys = s_rcp_estimate(mu0[f"s_{tag}"], mu0[f"s_err_{tag}"], mu0[f"s_sys_{tag}"])
+        rows.append((n, v, stat, sys))
+    (_, v_l, e_l, y_l), (_, v_s, e_s, y_s) = rows
+    out += [
+        f"s(phi_RCP) from the {len(mu0)} shared mu = 0 state points (rule s_rcp's estimator): "
+        f"{v_l:.3f} +- {e_l:.3f} (stat) +- {y_l:.3f} (sys) at N = {n_l}, {v_s:.3f} +- "
+        f"{e_s:.3f} +- {y_s:.3f} at N = {n_s}; difference {v_l - v_s:+.3f}, "
+        f"{(v_l - v_s) / np.hypot(e_l, e_s):+.1f} statistical sigma (the systematic error, "
+        "the face cut and growth rule, is common to both N).",
+        "",
+    ]
+    return out
+
+
 def main(large_dir: Path, small_dir: Path) -> None:
     (pk_l, rlp_l), (pk_s, rlp_s) = load(large_dir), load(small_dir)
     n_l, n_s = int(pk_l.N.iloc[0]), int(pk_s.N.iloc[0])
@@ -243,6 +288,13 @@ def main(large_dir: Path, small_dir: Path) -> None:
     record = read_s_rcp(large_dir / "tables" / "s_rcp.json")
     cfg = read_json(large_dir / "tables" / "equation_of_state.csv.provenance.json")["config"]
     lines += eos_table(fd_l, fd_s, record, cfg, n_l, n_s)
+    if (small_dir / "tables" / "shannon_entropy.csv").is_file():
+        sh_l, sh_s = (
+            pd.read_csv(d / "tables" / "shannon_entropy.csv") for d in (large_dir, small_dir)
+        )
+        for sh in (sh_l, sh_s):
+            sh["mu"] = sh.mu.astype(float)
+        lines += shannon_table(sh_l, sh_s, n_l, n_s)
     print("\n".join(lines))
 
 
