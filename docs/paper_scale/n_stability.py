@@ -36,7 +36,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
+from physics import (
+    measured_line,
+    mu_label,
+)  # this folder's physics.py (sys.path[0] when run as a script)
 
 from analysis.eos import s_rcp_estimate
 from analysis.io import read_json
@@ -180,8 +183,7 @@ def eos_table(fd_l, fd_s, record, cfg, n_l: int, n_s: int) -> list[str]:
     ]
     pulls, pulls_sys = [], []
     for mu in sorted(set(eos_l.mu) & set(eos_s.mu)):
-        a = eos_l[(eos_l.mu == mu) & ~eos_l.extrapolated & np.isfinite(eos_l.X)]
-        b = eos_s[(eos_s.mu == mu) & ~eos_s.extrapolated & np.isfinite(eos_s.X)]
+        a, b = measured_line(eos_l, mu), measured_line(eos_s, mu)
         lo, hi = max(a.phi.min(), b.phi.min()), min(a.phi.max(), b.phi.max())
         if not lo < hi:
             out.append(f"| {mu_label(mu)} | no common range | | | | | | |")

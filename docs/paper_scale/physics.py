@@ -32,6 +32,12 @@ def mu_label(mu: float) -> str:
     return "inf" if np.isinf(mu) else f"{mu:g}"
 
 
+def measured_line(eos: pd.DataFrame, mu: float) -> pd.DataFrame:
+    """The rows of one Z(mu) line of equation_of_state.csv inside its packings' phi range
+    with a finite X (also read by n_stability.py and sigma2_form.py)."""
+    return eos[(eos.mu == mu) & ~eos.extrapolated.astype(bool) & np.isfinite(eos.X)]
+
+
 def _yes(ok: bool) -> str:
     return "**yes**" if ok else "**no**"
 

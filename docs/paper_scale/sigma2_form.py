@@ -26,7 +26,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from physics import mu_label  # this folder's physics.py (sys.path[0] when run as a script)
+from physics import (
+    measured_line,
+    mu_label,
+)  # this folder's physics.py (sys.path[0] when run as a script)
 from scipy import stats
 
 from analysis.eos import fit_sigma2_model
@@ -114,15 +117,12 @@ def eos_rows(runs: dict, base: tuple) -> list[str]:
     for mu in sorted(ref.mu.unique()):
         if mu == 0:
             continue  # the mu = 0 line: only its own packings' short range (see physics.md)
-        r = ref[(ref.mu == mu) & ~ref.extrapolated & np.isfinite(ref.X)]
+        r = measured_line(ref, mu)
+        others = [measured_line(runs[key][0], mu) for key in keys]
         lo, hi = r.phi.min(), r.phi.max()
         for phi in lo + (hi - lo) * np.array(FRACTIONS):
             for q in ("X", "s"):
-                vals = []
-                for key in keys:
-                    t = runs[key][0]
-                    t = t[(t.mu == mu) & ~t.extrapolated & np.isfinite(t.X)]
-                    vals.append(float(np.interp(phi, t.phi, t[q])))
+                vals = [float(np.interp(phi, t.phi, t[q])) for t in others]
                 err = float(np.hypot(np.interp(phi, r.phi, r[f"{q}_err"]),
                                      np.interp(phi, r.phi, r[f"{q}_sys"])))  # fmt: skip
                 centre = float(np.interp(phi, r.phi, r[q]))
