@@ -108,6 +108,7 @@ __all__ = [
     "surrogate_error_scale",
     "var_per_n_at",
     "plateau_ratio",
+    "plateau_ratio_error",
     "jackknife_error",
 ]
 
@@ -650,3 +651,18 @@ def plateau_ratio(n: np.ndarray, var_W: np.ndarray, n_particles: int) -> float:
     if not len(ia) or not len(ic):
         raise ValueError(f"plateau ratio needs n = {c} and n = {a} (N = {n_particles})")
     return float((var_W[ia[0]] / a) / (var_W[ic[0]] / c))
+
+
+def plateau_ratio_error(n: np.ndarray, var_jk: np.ndarray, n_particles: int) -> float:
+    """Jackknife error of ``plateau_ratio`` from the replicates of var(W_n).
+
+    var_jk (B, K): the delete-one-block replicates of var(W_n) on the sizes n (K,) (those
+    whose spread gives var(W_n)'s jackknife error). The ratio is formed in each replicate,
+    so the correlation of var(W_n) at N/10 and N/100 (the same seeds grow both) is kept:
+    err = sqrt((B-1)/B sum_k (r_k - mean r)^2), r_k = plateau_ratio(n, var_jk[k], N).
+    Dimensionless; NaN with fewer than 2 replicates. Multiply by the packing's surrogate
+    ``error_scale``, as for var(W_n)'s own error.
+    """
+    reps = np.atleast_2d(np.asarray(var_jk, dtype=float))
+    ratios = np.array([plateau_ratio(n, r, n_particles) for r in reps])
+    return float(jackknife_error(ratios[:, None])[0])

@@ -294,6 +294,21 @@ def test_plateau_ratio():
         fl.plateau_ratio(n[:100], 0.01 * n[:100], 3000)
 
 
+def test_plateau_ratio_error_keeps_the_correlation_of_the_two_sizes():
+    n = np.arange(1, 301)
+    # Replicates that scale var(W_n) at every n alike: the ratio does not move, even though
+    # var(W_n) at N/10 and N/100 each have a 10 % error.
+    common = np.stack([0.01 * n * f for f in (0.9, 1.1, 0.95, 1.05)])
+    assert fl.plateau_ratio_error(n, common, 3000) == pytest.approx(0.0, abs=1e-12)
+    # Only var(W_300) moves, by d_k: r_k = 1 + d_k, err = sqrt((B-1)/B sum d_k^2).
+    d = np.array([0.1, -0.1, 0.2, -0.2])
+    reps = np.tile(0.01 * n, (4, 1))
+    reps[:, 299] *= 1 + d
+    expected = np.sqrt(3 / 4 * np.sum(d**2))
+    assert fl.plateau_ratio_error(n, reps, 3000) == pytest.approx(expected)
+    assert np.isnan(fl.plateau_ratio_error(n, reps[:1], 3000))  # one replicate: no error
+
+
 def test_var_per_n_at():
     n = np.arange(1, 11)
     v, e = fl.var_per_n_at(n, 0.5 * n, np.stack([0.4 * n, 0.6 * n]), 10)
@@ -367,6 +382,10 @@ def test_step_on_tiny_packing(tmp_path):
     assert rec["sigma2_nmax"] == pytest.approx(t["var_W"].iloc[-1] / 50)
     # Plateau: var(W_n)/n at n = N/10 = 25 over that at n = floor(N/100) = 2.
     assert rec["plateau"] == pytest.approx((t["var_W"].iloc[24] / 25) / (t["var_W"].iloc[1] / 2))
+    # Its error: positive and below the two sizes' errors added as if independent (the same
+    # seeds grow both clusters, so they are positively correlated).
+    rel = np.hypot(*(t["var_W_err"].iloc[i] / t["var_W"].iloc[i] for i in (24, 1)))
+    assert 0 < rec["plateau_err"] < rec["plateau"] * rel
     assert rec["provenance"]["inputs"]["dump"].endswith("final.dump")
     out1, out2 = tmp_path / "f.csv", tmp_path / "fd.csv"
     fluctuation_tables([clusters], [record], out1, out2, cfg)
@@ -389,9 +408,15 @@ def test_step_on_tiny_packing(tmp_path):
         "sigma2_nmax",
         "sigma2_nmax_err",
         "plateau",
+        "plateau_err",
     ):
         assert col in dens.columns, col  # fmt: skip
     assert len(pd.read_csv(out1)) == 50
+    # A record made before plateau_err existed still tabulates, with NaN there.
+    rec.pop("plateau_err")
+    record.write_text(json.dumps(rec))
+    fluctuation_tables([clusters], [record], out1, out2, cfg)
+    assert np.isnan(pd.read_csv(out2)["plateau_err"].iloc[0])
 
 
 def test_plots_draw_points_and_windows():

@@ -68,18 +68,18 @@ def test_fluid_gas_above_freezing(tmp_path):
     # homogeneity step: the packing's own S_kmin and Q6, the plateau of the fluctuation
     # record, the gas columns; then merged into packings.csv
     density = tmp_path / "density.json"
-    density.write_text(json.dumps({"plateau": 1.07}))
+    density.write_text(json.dumps({"plateau": 1.07, "plateau_err": 0.12}))
     record = tmp_path / "homogeneity.json"
     homogeneity(out / "final.dump", out / "contacts.dump", out / "summary.json", density, record)
     rec = read_json(record)
     assert rec["sp"] == sp_id and rec["n_k"] == 61
     assert 0 < rec["S_kmin"] < 0.1 and 0 < rec["Q6"] < 0.2
-    assert rec["plateau"] == 1.07
+    assert rec["plateau"] == 1.07 and rec["plateau_err"] == 0.12
     assert rec["gas"] == "fluid" and rec["gas_S_kmin"] == pytest.approx(gas["S_kmin"])
     assert rec["gas_snapshots"] == 10
     density.write_text(json.dumps({}))  # a record without a plateau gives NaN
     homogeneity(out / "final.dump", out / "contacts.dump", out / "summary.json", density, record)
-    assert np.isnan(read_json(record)["plateau"])
+    assert np.isnan(read_json(record)["plateau"]) and np.isnan(read_json(record)["plateau_err"])
 
     table = tmp_path / "packings.csv"
     packings_table([out.parent / f"{sp_id}.characterise.json"], table, homogeneity=[record])

@@ -303,6 +303,15 @@ def test_packings_table(tmp_path):
     assert df.loc[0, "N"] == 250
     assert df.loc[0, "pressure"] == pytest.approx(read_summary(TINY)["pstar"] * 2.9e10)
     assert (tmp_path / "packings.csv.provenance.json").is_file()
+    # With a homogeneity record made before plateau_err existed: NaN there, the rest kept.
+    hom = tmp_path / "homogeneity.json"
+    old_record = {"sp": sp_id, "S_kmin": 0.01, "S_kmin_err": 0.001, "Q6": 0.02, "plateau": 1.1,
+                  "gas": "fluid", "gas_S_kmin": 0.04, "gas_S_kmin_sd": 0.005, "gas_Q6": 0.01,
+                  "gas_Q6_sd": 0.001, "gas_snapshots": 10}  # fmt: skip
+    hom.write_text(json.dumps(old_record))
+    packings_table([record], tmp_path / "packings.csv", homogeneity=[hom])
+    row = pd.read_csv(tmp_path / "packings.csv").iloc[0]
+    assert row["plateau"] == 1.1 and np.isnan(row["plateau_err"])
 
 
 def test_progress_reader_drops_repeated_headers(tmp_path):

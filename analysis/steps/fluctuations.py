@@ -22,6 +22,7 @@ holds every default and bound, ``analysis.campaign.CROSS_KEY_RULES`` the cross-k
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 import pandas as pd
@@ -154,9 +155,10 @@ def packing_fluctuations(packing, config: dict) -> tuple[pd.DataFrame, dict]:
     s2_nmax_err *= fit["error_scale"]
     try:
         plateau = fl.plateau_ratio(mom.n, var, packing.N)
+        plateau_err = fit["error_scale"] * fl.plateau_ratio_error(mom.n, var_jk, packing.N)
     except ValueError as exc:  # N < 100, or n_max_fraction < 0.1: no N/100 or N/10 cluster
         log.warning("plateau ratio: %s", exc)
-        plateau = float("nan")
+        plateau = plateau_err = float("nan")
     # <W_n> = n V_g / phi: the largest relative deviation is a check on the cluster rule.
     mean_dev = float(np.nanmax(np.abs(mean / (mom.n / phi) - 1.0)))
     record = dict(fit)
@@ -173,6 +175,7 @@ def packing_fluctuations(packing, config: dict) -> tuple[pd.DataFrame, dict]:
         sigma2_nmax=s2_nmax,
         sigma2_nmax_err=s2_nmax_err,
         plateau=plateau,
+        plateau_err=plateau_err,
         phi=phi,
         mean_W_dev=mean_dev,
         var_W1=float(var[0]),
@@ -206,7 +209,7 @@ def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> Non
     }
     log.info(
         "sigma2 = %.5g +- %.3g, b = %.3g +- %.3g, chi2/dof %.2f, shift %.3g: %s; "
-        "sigma2_euclid = %.5g +- %.3g (%s); sigma2_sk = %.5g; plateau %.3f",
+        "sigma2_euclid = %.5g +- %.3g (%s); sigma2_sk = %.5g; plateau %.3f +- %.2g",
         fit["sigma2"],
         fit["sigma2_err"],
         fit["surface_b"],
@@ -219,6 +222,7 @@ def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> Non
         fit["fit_status_euclid"],
         fit["sigma2_sk"],
         fit["plateau"],
+        fit["plateau_err"],
     )
     atomic_write_csv(table, clusters, provenance=rec["provenance"])
     atomic_write_json(rec, record)
@@ -241,6 +245,8 @@ def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> Non
 #:   with 0 < |k| <= 3 (2 pi / L) (``analysis.structure.s_kmin``);
 #: - ``sigma2_nmax``, ``sigma2_nmax_err``: var(W_n)/n at n = n_max (~N/10), the paper's
 #:   reading; ``plateau``: var(W_n)/n at N/10 over that at N/100 (contact clusters);
+#:   ``plateau_err``: its jackknife error (``plateau_ratio_error``, times error_scale;
+#:   NaN in records made before it existed);
 #: - ``alpha``, ``alpha_err``: log-log slope of var(W_n)/(1 - n/N) over the window
 #:   (diagnostic only); ``var_W1``: single-cell variance; ``mean_W_dev``: largest
 #:   |<W_n> phi / n - 1|; ``n_seeds``, ``n_component``.
@@ -265,6 +271,7 @@ DENSITY_COLUMNS = [
     "sigma2_nmax",
     "sigma2_nmax_err",
     "plateau",
+    "plateau_err",
     "alpha",
     "alpha_err",
     "var_W1",
@@ -290,6 +297,7 @@ def fluctuation_tables(clusters, records, fluctuations, density, config: dict) -
     for c_path, r_path in zip(clusters, records, strict=True):
         rec = read_json(r_path)
         sp_cols = {k: rec[k] for k in STATE_POINT_COLUMNS}
+        rec.setdefault("plateau_err", math.nan)  # records made before it existed
         rows.append({**sp_cols, "sp": rec["sp"], **{k: rec[k] for k in DENSITY_COLUMNS}})
         t = pd.read_csv(c_path)
         missing = set(PER_N_COLUMNS) - set(t.columns)

@@ -12,12 +12,12 @@ statistics are stored by the ``packing`` step in ``summary.json`` under ``"gas"`
   for an amorphous packing of 10^3-10^4 grains;
 - ``plateau``: var(W_n)/n at n = N/10 over var(W_n)/n at n = N/100 for clusters grown on
   the contact network, from the fluctuation stage's record (``density.json``, key
-  ``plateau``; NaN where that record has none).
+  ``plateau``; NaN where that record has none), and its jackknife error ``plateau_err``.
 
 Output ``homogeneity.json``: ``sp``, ``S_kmin``, ``S_kmin_err`` (standard error of the mean
-over the vectors), ``n_k``, ``Q6``, ``plateau``, and ``gas_S_kmin``, ``gas_S_kmin_sd``,
-``gas_Q6``, ``gas_Q6_sd``, ``gas_snapshots``, ``gas`` (the protocol's gas) from the summary.
-All dimensionless.
+over the vectors), ``n_k``, ``Q6``, ``plateau``, ``plateau_err``, and ``gas_S_kmin``,
+``gas_S_kmin_sd``, ``gas_Q6``, ``gas_Q6_sd``, ``gas_snapshots``, ``gas`` (the protocol's gas)
+from the summary. All dimensionless.
 """
 
 from __future__ import annotations
@@ -50,6 +50,7 @@ HOMOGENEITY_COLUMNS = [
     "S_kmin_err",
     "Q6",
     "plateau",
+    "plateau_err",
     "gas",
     "gas_S_kmin",
     "gas_S_kmin_sd",
@@ -113,7 +114,8 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
     state = read_json(summary)
     rec: dict[str, Any] = {"sp": state["id"], **configuration_structure(dump)}
     fluct = read_json(density)
-    rec["plateau"] = float(fluct["plateau"]) if "plateau" in fluct else math.nan
+    for key in ("plateau", "plateau_err"):
+        rec[key] = float(fluct[key]) if key in fluct else math.nan
     gas = state.get("gas") or {}  # packings made before the gas was recorded have none
     deck = state.get("params", {}).get("deck", {})
     rec["gas"] = deck.get("gas", "rest") if "params" in state else "external"
@@ -134,7 +136,7 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
         "versions": versions(),
     }
     log.info(
-        "%s: S_kmin = %.4g +- %.2g over %d vectors, Q6 = %.4f, plateau = %.3f; "
+        "%s: S_kmin = %.4g +- %.2g over %d vectors, Q6 = %.4f, plateau = %.3f +- %.2g; "
         "gas (%s): S_kmin = %.4g, Q6 = %.4f over %d snapshot(s)",
         rec["sp"],
         rec["S_kmin"],
@@ -142,6 +144,7 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
         rec["n_k"],
         rec["Q6"],
         rec["plateau"],
+        rec["plateau_err"],
         rec["gas"],
         rec["gas_S_kmin"],
         rec["gas_Q6"],

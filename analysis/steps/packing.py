@@ -483,6 +483,8 @@ def packings_table(records, table, homogeneity=()) -> None:
     df = df[TABLE_COLUMNS].sort_values(STATE_POINT_COLUMNS, kind="stable")
     if homogeneity:
         hom = pd.DataFrame([read_json(f) for f in homogeneity]).rename(columns={"sp": "id"})
+        if "plateau_err" not in hom:  # homogeneity records made before it existed
+            hom["plateau_err"] = float("nan")
         df = df.merge(hom[["id", *HOMOGENEITY_COLUMNS]], on="id", how="left", validate="1:1")
     atomic_write_csv(
         df,
