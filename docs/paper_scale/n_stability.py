@@ -4,9 +4,9 @@
 
 Each RESULTS_* is a results_dir with tables/packings.csv, tables/rlp.csv and
 tables/fluctuation_density.csv (rules packings_table, rlp and fluctuation_tables), made with
-the same config but sweep.N (RESULTS_SMALL may sweep a subset of the state points);
-RESULTS_LARGE also has tables/s_rcp.json and equation_of_state.csv's provenance. A study
-beside the workflow, not a step. Per mu:
+the same config but sweep.N (either may sweep a subset of the state points);
+one of them (the reference; RESULTS_LARGE where both do) also has tables/s_rcp.json and
+equation_of_state.csv's provenance. A study beside the workflow, not a step. Per mu:
 
 1. phi and Z of every state point (mu, Gamma, phi_i, seed) present at both N, and their
    differences; at the state point with several seeds, the seed mean and sd at each N;
@@ -19,7 +19,7 @@ beside the workflow, not a step. Per mu:
 4. the fluctuation density sigma2 (Fig. 1b) of every state point at both N, with its
    jackknife error, and the pull (large minus small over the errors combined);
 5. X(phi) and s(phi) (Eqs. 1 and 2) from the state points the two campaigns share, at
-   each N: ``analysis.steps.equation_of_state.compute_equation_of_state`` with the large
+   each N: ``analysis.steps.equation_of_state.compute_equation_of_state`` with the reference
    campaign's equation_of_state config (its provenance) and its s(phi_RCP) at both N (the
    Shannon stage was not run at the small N, so s is compared up to that common constant),
    at three phi inside both lines' ranges;
@@ -165,17 +165,23 @@ def eos_at(fd: pd.DataFrame, record: dict, cfg: dict) -> pd.DataFrame:
     return table
 
 
-def eos_table(fd_l, fd_s, record, cfg, n_l: int, n_s: int) -> list[str]:
-    shared = fd_l.merge(fd_s[KEYS], on=KEYS)
-    eos_l, eos_s = eos_at(shared, record, cfg), eos_at(fd_s, record, cfg)
+def eos_table(fd_l, fd_s, record, cfg, n_l: int, n_s: int, phi_rcp: float) -> list[str]:
+    shared_l, shared_s = fd_l.merge(fd_s[KEYS], on=KEYS), fd_s.merge(fd_l[KEYS], on=KEYS)
+    note = ""
+    if cfg["phi_rcp_source"] == "mu0" and not (shared_l.mu == 0).any():
+        # No mu = 0 packing among the shared ones: the reference campaign's phi_RCP, at both N.
+        cfg = {**cfg, "phi_rcp_source": "value", "phi_rcp": phi_rcp}
+        note = (f" No mu = 0 state point is shared, so phi_RCP is the reference campaign's, "
+                f"{phi_rcp:.4f}, at both N (X does not depend on it).")  # fmt: skip
+    eos_l, eos_s = eos_at(shared_l, record, cfg), eos_at(shared_s, record, cfg)
     out = [
-        f"## 5. X and s from the {len(shared)} shared state points at both N",
+        f"## 5. X and s from the {len(shared_l)} shared state points at both N",
         "",
-        f"equation_of_state config of the large campaign: `{cfg}`; s(phi_RCP) = "
+        f"equation_of_state config of the reference campaign: `{cfg}`; s(phi_RCP) = "
         f"{record['value']:.3f} at both N. Errors: statistical (bootstrap) and systematic "
         "(`X_sys`, `s_sys` of the table; the errors of s(phi_RCP), common to both N, are "
         "taken out of s's); the difference in units of the two statistical errors "
-        "combined, then of all four.",
+        f"combined, then of all four.{note}",
         "",
         f"| mu | phi_RLP {n_l} | phi_RLP {n_s} | phi | X {n_l} | X {n_s} | d X / err "
         f"| d X / (err + sys) | s {n_l} | s {n_s} | d s / err | d s / (err + sys) |",
@@ -287,9 +293,12 @@ def main(large_dir: Path, small_dir: Path) -> None:
     for fd in (fd_l, fd_s):
         fd["mu"] = fd.mu.astype(float)
     lines += sigma2_table(fd_l, fd_s, n_l, n_s)
-    record = read_s_rcp(large_dir / "tables" / "s_rcp.json")
-    cfg = read_json(large_dir / "tables" / "equation_of_state.csv.provenance.json")["config"]
-    lines += eos_table(fd_l, fd_s, record, cfg, n_l, n_s)
+    # The reference campaign (the one that went through rule equation_of_state) gives
+    # s(phi_RCP), phi_RCP and the equation_of_state config for both N.
+    ref = next(d for d in (large_dir, small_dir) if (d / "tables" / "s_rcp.json").is_file())
+    record = read_s_rcp(ref / "tables" / "s_rcp.json")
+    prov = read_json(ref / "tables" / "equation_of_state.csv.provenance.json")
+    lines += eos_table(fd_l, fd_s, record, prov["config"], n_l, n_s, prov["phi_rcp"]["value"])
     if (small_dir / "tables" / "shannon_entropy.csv").is_file():
         sh_l, sh_s = (
             pd.read_csv(d / "tables" / "shannon_entropy.csv") for d in (large_dir, small_dir)

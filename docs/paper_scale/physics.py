@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.stats import chi2 as chi2_dist
+from scipy.stats import norm
 
 from analysis.io import read_json
 
@@ -104,15 +106,51 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
         f"loosest packing of every mu at <= 1.15: {_yes(loosest_ok)}).",
         "",
     ]
+    has_err = "plateau_err" in pk and bool(np.isfinite(pk.plateau_err).all())
+    if has_err:
+        out += plateau_noise(pk)
     if len(above):
         out += ["Packings above 1.15:", ""]
-        out += [
-            f"- {r.id}: plateau {r.plateau:.2f}, phi {r.phi:.4f}, S_kmin {r.S_kmin:.4f}, "
-            f"Q6 {r.Q6:.3f}"
-            for _, r in above.iterrows()
-        ]
+        for _, r in above.iterrows():
+            err = (
+                f" +- {r.plateau_err:.2f} ({(r.plateau - PLATEAU_MAX) / r.plateau_err:.1f} "
+                "sigma above 1.15)"
+                if has_err
+                else ""
+            )
+            out.append(
+                f"- {r.id}: plateau {r.plateau:.2f}{err}, phi {r.phi:.4f}, "
+                f"S_kmin {r.S_kmin:.4f}, Q6 {r.Q6:.3f}"
+            )
         out.append("")
     return out
+
+
+def plateau_noise(pk: pd.DataFrame) -> list[str]:
+    """How much of the plateau's spread is its own statistical error (plateau_err).
+
+    The weighted mean m of all plateaus and chi2/dof of their scatter about it; the number
+    above 1.15 by more than 2 of their own errors; and the fraction at <= 1.15 that the
+    errors alone would give if every packing's true plateau were m:
+    mean_i Phi((1.15 - m) / err_i), Phi the normal distribution function.
+    """
+    p, e = pk.plateau.to_numpy(), pk.plateau_err.to_numpy()
+    w = 1 / e**2
+    m = float(np.sum(w * p) / np.sum(w))
+    chi2 = float(np.sum(w * (p - m) ** 2))
+    dof = len(p) - 1
+    sig = int(np.sum(p - PLATEAU_MAX > 2 * e))
+    expected = float(np.mean(norm.cdf((PLATEAU_MAX - m) / e)))
+    return [
+        "",
+        f"Statistical errors (`plateau_err`, jackknife over spatial blocks): median "
+        f"{np.median(e):.2f} (min {e.min():.2f}, max {e.max():.2f}). About their weighted "
+        f"mean {m:.3f} the {len(p)} plateaus scatter with chi2/dof = {chi2:.1f}/{dof} = "
+        f"{chi2 / dof:.2f} (p = {chi2_dist.sf(chi2, dof):.2g}). {sig} of {len(p)} lie above "
+        f"1.15 by more than twice their own error. If every packing's true plateau were "
+        f"{m:.3f}, these errors alone would put {100 * expected:.0f} % of them at <= 1.15, "
+        f"against {100 * np.mean(p <= PLATEAU_MAX):.0f} % measured.",
+    ]
 
 
 def mu0_section(pk: pd.DataFrame, summary: list) -> list[str]:
