@@ -126,31 +126,57 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
     return out
 
 
-def plateau_noise(pk: pd.DataFrame) -> list[str]:
-    """How much of the plateau's spread is its own statistical error (plateau_err).
+def _log_mean(g: pd.DataFrame) -> tuple[float, float, float, int, float]:
+    """Weighted mean of ln plateau (errors plateau_err / plateau), as (geometric mean, its
+    error, chi2 about it, dof, fraction at <= 1.15 that the errors alone would give about
+    it: mean_i Phi((ln 1.15 - mean) / r_i), Phi the normal distribution function)."""
+    lp, r = np.log(g.plateau.to_numpy()), (g.plateau_err / g.plateau).to_numpy()
+    w = 1 / r**2
+    m = float(np.sum(w * lp) / np.sum(w))
+    expected = float(np.mean(norm.cdf((np.log(PLATEAU_MAX) - m) / r)))
+    return np.exp(m), np.exp(m) / np.sqrt(np.sum(w)), float(np.sum(w * (lp - m) ** 2)), \
+        len(g) - 1, expected  # fmt: skip
 
-    The weighted mean m of all plateaus and chi2/dof of their scatter about it; the number
-    above 1.15 by more than 2 of their own errors; and the fraction at <= 1.15 that the
-    errors alone would give if every packing's true plateau were m:
-    mean_i Phi((1.15 - m) / err_i), Phi the normal distribution function.
+
+def plateau_noise(pk: pd.DataFrame) -> list[str]:
+    """How much of the plateau's spread its own statistical error (plateau_err) explains.
+
+    In ln plateau (the errors are close to proportional to the plateau): the weighted mean
+    and chi2 of the scatter about it, for all packings and for each phi_i (each gas); the
+    fraction at <= 1.15 that the errors alone would give about each mean; the number of
+    packings above 1.15 by more than twice their own error.
     """
     p, e = pk.plateau.to_numpy(), pk.plateau_err.to_numpy()
-    w = 1 / e**2
-    m = float(np.sum(w * p) / np.sum(w))
-    chi2 = float(np.sum(w * (p - m) ** 2))
-    dof = len(p) - 1
-    sig = int(np.sum(p - PLATEAU_MAX > 2 * e))
-    expected = float(np.mean(norm.cdf((PLATEAU_MAX - m) / e)))
-    return [
-        "",
+    m, m_err, chi2, dof, expected = _log_mean(pk)
+    out = [
         f"Statistical errors (`plateau_err`, jackknife over spatial blocks): median "
-        f"{np.median(e):.2f} (min {e.min():.2f}, max {e.max():.2f}). About their weighted "
-        f"mean {m:.3f} the {len(p)} plateaus scatter with chi2/dof = {chi2:.1f}/{dof} = "
-        f"{chi2 / dof:.2f} (p = {chi2_dist.sf(chi2, dof):.2g}). {sig} of {len(p)} lie above "
-        f"1.15 by more than twice their own error. If every packing's true plateau were "
-        f"{m:.3f}, these errors alone would put {100 * expected:.0f} % of them at <= 1.15, "
-        f"against {100 * np.mean(p <= PLATEAU_MAX):.0f} % measured.",
+        f"{np.median(e):.2f}, {100 * np.median(e / p):.0f} % of the plateau (min "
+        f"{100 * np.min(e / p):.0f} %, max {100 * np.max(e / p):.0f} %). "
+        f"{int(np.sum(p - PLATEAU_MAX > 2 * e))} of {len(p)} packings lie above 1.15 by more "
+        f"than twice their own error. In ln plateau, one mean for all: {m:.3f} +- "
+        f"{m_err:.3f}, chi2/dof = {chi2:.1f}/{dof} = {chi2 / dof:.2f} "
+        f"(p = {chi2_dist.sf(chi2, dof):.2g}). One mean per phi_i (per gas):",
+        "",
+        "| phi_i | packings | plateau (weighted geometric mean) | chi2/dof about it | p "
+        "| at <= 1.15 from the errors alone | measured |",
+        "|---|---|---|---|---|---|---|",
     ]
+    tot, tot_dof = 0.0, 0
+    for phi_i, g in pk.groupby("phi_i"):
+        m, m_err, chi2, dof, expected = _log_mean(g)
+        tot, tot_dof = tot + chi2, tot_dof + dof
+        out.append(
+            f"| {phi_i:g} | {len(g)} | {m:.3f} +- {m_err:.3f} | {chi2 / dof:.2f} "
+            f"| {chi2_dist.sf(chi2, dof):.2g} | {100 * expected:.0f} % "
+            f"| {100 * np.mean(g.plateau <= PLATEAU_MAX):.0f} % |"
+        )
+    out += [
+        "",
+        f"Within the phi_i groups: chi2/dof = {tot:.1f}/{tot_dof} = {tot / tot_dof:.2f} "
+        f"(p = {chi2_dist.sf(tot, tot_dof):.2g}).",
+        "",
+    ]
+    return out
 
 
 def mu0_section(pk: pd.DataFrame, summary: list) -> list[str]:
