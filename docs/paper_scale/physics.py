@@ -88,7 +88,8 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
         out.append(
             f"| {mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
             f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
-            f"| {lo.phi:.4f} | {lo.plateau:.2f} |"
+            f"| {lo.phi:.4f} | {lo.plateau:.2f}"
+            + (f" +- {lo.plateau_err:.2f} |" if "plateau_err" in lo.index else " |")
         )
     above = pk[pk.plateau > PLATEAU_MAX].sort_values("plateau", ascending=False)
     summary.append(
