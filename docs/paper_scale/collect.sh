@@ -4,7 +4,8 @@
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
-# (force_balance.py), history.md (history.py), n_stability.md (n_stability.py),
+# (force_balance.py), history.md (history.py), n_stability.md and n_stability_5e4.md
+# (n_stability.py),
 # sigma2_form.md (sigma2_form.py) and cost.md (benchmarks/campaign_cost.py). Run from the
 # repository root.
 set -euo pipefail
@@ -28,6 +29,8 @@ render force_balance "$out/force_balance.py" "$results"
 render history "$out/history.py" "$results" "$out/history_seeds"
 # n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
 render n_stability "$out/n_stability.py" "$results" "$out/n3000"
+# n_stability_5e4.md: the mu = 0.3 line at N = 5 x 10^4 of n5e4/line/ against this campaign
+render n_stability_5e4 "$out/n_stability.py" "$out/n5e4/line" "$results"
 render sigma2_form "$out/sigma2_form.py" "$results"
 render cost benchmarks/campaign_cost.py "$results"
 echo "collected $results into $out"

@@ -23,7 +23,7 @@ equation_of_state.csv's provenance. A study beside the workflow, not a step. Per
    campaign's equation_of_state config (its provenance) and its s(phi_RCP) at both N (the
    Shannon stage was not run at the small N, so s is compared up to that common constant),
    at three phi inside both lines' ranges;
-6. where RESULTS_SMALL also has tables/shannon_entropy.csv (rule shannon_tables): the
+6. where both have tables/shannon_entropy.csv (rule shannon_tables): the
    Shannon entropy s of every state point at both N, and s(phi_RCP) from the mu = 0 state
    points the two share, by ``analysis.eos.s_rcp_estimate`` (rule s_rcp's estimator).
 
@@ -299,7 +299,7 @@ def main(large_dir: Path, small_dir: Path) -> None:
     record = read_s_rcp(ref / "tables" / "s_rcp.json")
     prov = read_json(ref / "tables" / "equation_of_state.csv.provenance.json")
     lines += eos_table(fd_l, fd_s, record, prov["config"], n_l, n_s, prov["phi_rcp"]["value"])
-    if (small_dir / "tables" / "shannon_entropy.csv").is_file():
+    if all((d / "tables" / "shannon_entropy.csv").is_file() for d in (large_dir, small_dir)):
         sh_l, sh_s = (
             pd.read_csv(d / "tables" / "shannon_entropy.csv") for d in (large_dir, small_dir)
         )
