@@ -68,6 +68,8 @@ def gas_section(pk: pd.DataFrame, summary: list) -> list[str]:
 
 def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
     p = pk.plateau.to_numpy()
+    # Every packing has its plateau's error (packings made since plateau_err existed).
+    has_err = "plateau_err" in pk and bool(np.isfinite(pk.plateau_err).all())
     frac = float(np.mean(p <= PLATEAU_MAX))
     qs = np.quantile(p, [0.0, 0.25, 0.5, 0.75, 1.0])
     out = [
@@ -89,7 +91,7 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
             f"| {mu_label(mu)} | {len(g)} | {int((g.plateau <= PLATEAU_MAX).sum())} "
             f"| {g.plateau.median():.2f} | {lo.Gamma:g}, {lo.phi_i:g}, {lo.seed} "
             f"| {lo.phi:.4f} | {lo.plateau:.2f}"
-            + (f" +- {lo.plateau_err:.2f} |" if "plateau_err" in lo.index else " |")
+            + (f" +- {lo.plateau_err:.2f} |" if has_err else " |")
         )
     above = pk[pk.plateau > PLATEAU_MAX].sort_values("plateau", ascending=False)
     summary.append(
@@ -107,7 +109,6 @@ def plateau_section(pk: pd.DataFrame, summary: list) -> list[str]:
         f"loosest packing of every mu at <= 1.15: {_yes(loosest_ok)}).",
         "",
     ]
-    has_err = "plateau_err" in pk and bool(np.isfinite(pk.plateau_err).all())
     if has_err:
         out += plateau_noise(pk)
     if len(above):
