@@ -25,6 +25,8 @@ from typing import Any
 import jsonschema
 import yaml
 
+from analysis.io import write_stamp
+
 #: LAMMPS' largest accepted friction coefficient (pair gran/*: xmu between 0 and 1e4).
 LAMMPS_XMU_MAX = 1.0e4
 
@@ -335,6 +337,26 @@ def state_points(config: dict) -> dict[str, dict[str, Any]]:
             sp |= {"N": int(sw["N"]), "seed": int(seed)}
             out.setdefault(state_point_id(**sp), sp)
     return out
+
+
+def state_points_stamp(results_dir, ids) -> Path:
+    """``{results_dir}/campaign/state_points.txt``: the campaign's state-point ids, sorted, one
+    per line; an input of every rule that tabulates all state points (packings_table,
+    fluctuation_tables, kgamma, shannon_tables).
+
+    Snakemake learns that the set of a finished job's inputs changed only from its metadata,
+    kept in ``.snakemake/`` of the checkout. A fresh checkout has none, so after an edit of
+    the sweep it would find those tables up to date and never make the new packings
+    (Snakemake's rule since 7.7: a missing input alone does not rerun a job whose outputs
+    exist; snakemake issues 1978 and 2011). The stamp is rewritten only when the set
+    changes, and then dated now, so those rules rerun by date and their missing inputs are
+    made; written the first time, it is dated ``STAMP_EPOCH`` (there is nothing to compare
+    with). Called when the workflow is parsed, dry runs included.
+    """
+    stamp = Path(results_dir) / "campaign" / "state_points.txt"
+    text = "".join(f"{sp}\n" for sp in sorted(ids))
+    write_stamp(stamp, text, stamp.is_file)
+    return stamp
 
 
 def lammps_xmu(mu: float) -> float:

@@ -2,6 +2,8 @@
 
 import copy
 import math
+import os
+import time
 from pathlib import Path
 
 import pytest
@@ -13,8 +15,10 @@ from analysis.campaign import (
     packing_params,
     state_point_id,
     state_points,
+    state_points_stamp,
     validate_config,
 )
+from analysis.io import STAMP_EPOCH
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -211,3 +215,25 @@ def test_extra_sweeps_add_state_points_once():
     bad = {"sweep": {"extra": [{"mu": [-1.0], "Gamma": [1e-4], "phi_i": [0.4], "seeds": [1]}]}}
     with pytest.raises(ConfigError, match=r"sweep\.extra\[0\]\.mu\[0\]"):
         validate_config(bad)
+
+
+def test_state_points_stamp_is_rewritten_and_dated_now_only_when_the_set_changes(tmp_path):
+    """First written dated 1970 (nothing to compare with); the same set in another order (or
+    a fresh clone, which re-parses the workflow) leaves it alone; an added state point
+    rewrites it dated now, so that the rules tabulating all state points rerun."""
+    ids = ["muinf_Gamma0.0001_phii0.4_N500_seed1", "mu0_Gamma0.0001_phii0.4_N500_seed1"]
+    stamp = state_points_stamp(tmp_path, ids)
+    assert stamp == tmp_path / "campaign" / "state_points.txt"
+    assert stamp.read_text().splitlines() == sorted(ids)
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    state_points_stamp(tmp_path, ids[::-1])
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    before = time.time()
+    state_points_stamp(tmp_path, [*ids, "mu0_Gamma0.0001_phii0.4_N500_seed2"])
+    assert len(stamp.read_text().splitlines()) == 3
+    assert stamp.stat().st_mtime >= before - 1
+    os.utime(stamp, (STAMP_EPOCH, STAMP_EPOCH))
+    state_points_stamp(tmp_path, ids)  # a state point removed: the tables shrink
+    assert stamp.read_text().splitlines() == sorted(ids)
+    assert stamp.stat().st_mtime >= before - 1
+    assert list((tmp_path / "campaign").iterdir()) == [stamp]  # no temporary file left

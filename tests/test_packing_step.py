@@ -15,13 +15,12 @@ import pytest
 import yaml
 
 from analysis.campaign import packing_params, state_points, validate_config
-from analysis.io import DumpFormatError, read_lammps_dump, read_packing, read_summary
+from analysis.io import STAMP_EPOCH, DumpFormatError, read_lammps_dump, read_packing, read_summary
 from analysis.packing import characterise, net_normal_force
 from analysis.steps.characterise import characterise as characterise_step
 from analysis.steps.characterise import characterise_criteria
 from analysis.steps.packing import (
     DECK,
-    STAMP_EPOCH,
     PackingFailed,
     deck_sha256,
     deck_stamp,

@@ -230,7 +230,8 @@ def test_ctrl_c_then_plain_rerun_gives_the_same_packing(tmp_path):
 
 def test_a_fresh_clone_resumes_and_an_edited_deck_reruns(tmp_path):
     """A new checkout (every file dated now, no .snakemake/) finds a finished campaign up to
-    date; an edit of a gas include file of the deck reruns its packing, undoing it does not."""
+    date; an edit of a gas include file of the deck reruns its packing, undoing it does not;
+    an added seed is made."""
     campaign = _packings_campaign(tmp_path / "campaign")
     assert _start(campaign).wait() == 0
     clone = tmp_path / "clone"
@@ -254,3 +255,10 @@ def test_a_fresh_clone_resumes_and_an_edited_deck_reruns(tmp_path):
     assert "packing" in planned()
     gas.write_text(text)
     assert planned() == []
+    # An added seed: its packing is made and the table redone, with no .snakemake/ to say
+    # that the table's inputs changed (analysis.campaign.state_points_stamp).
+    cfg = yaml.safe_load((campaign / "config.yaml").read_text())
+    cfg["sweep"]["seeds"] = [1, 2]
+    (campaign / "config.yaml").write_text(yaml.safe_dump(cfg))
+    assert sorted(planned()) == ["characterise", "fluctuations", "homogeneity", "packing",
+                                 "packings_table"]  # fmt: skip

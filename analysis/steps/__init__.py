@@ -20,6 +20,13 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     return (ConfigError, ExternalPackingError, DumpFormatError)
 
 
+def step_inputs(inputs) -> dict:
+    """A rule's named inputs as the keyword arguments of its step function, less its stamps
+    (inputs named ``*_stamp``, which only tell Snakemake when to rerun the rule:
+    ``analysis.io.write_stamp``)."""
+    return {k: v for k, v in inputs.items() if not k.endswith("_stamp")}
+
+
 @contextlib.contextmanager
 def redirect_log(log_path):
     """Send stdout, stderr and ``logging`` of a step to its Snakemake log file."""

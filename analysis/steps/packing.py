@@ -50,13 +50,13 @@ import pandas as pd
 from analysis.campaign import resolve_program
 from analysis.io import (
     STATE_POINT_COLUMNS,
-    atomic_output,
     atomic_write_csv,
     atomic_write_json,
     read_json,
     read_packing,
     sha256_file,
     versions,
+    write_stamp,
 )
 from analysis.steps.homogeneity import HOMOGENEITY_COLUMNS, gas_structure
 
@@ -272,10 +272,6 @@ def deck_sha256(deck: Path = DECK, files: dict[str, str] | None = None) -> str:
     return hashlib.sha256("".join(files.values()).encode()).hexdigest()
 
 
-#: Date of a deck stamp where no packing says it was made with another deck (1 Jan 1970).
-STAMP_EPOCH = 0.0
-
-
 def deck_stamp(results_dir, deck: Path = DECK) -> Path:
     """``{results_dir}/deck/deck.sha256``, the packing rule's input in place of the deck's date.
 
@@ -291,12 +287,8 @@ def deck_stamp(results_dir, deck: Path = DECK) -> Path:
     digest = deck_sha256(files=files)
     stamp = Path(results_dir) / "deck" / "deck.sha256"
     text = f"{digest}  {' '.join(files)}\n"
-    if stamp.is_file() and stamp.read_text() == text:
-        return stamp
-    with atomic_output(stamp) as tmp:
-        tmp.write_text(text)
-        if not _packings_of_another_deck(Path(results_dir) / "packing", digest):
-            os.utime(tmp, (STAMP_EPOCH, STAMP_EPOCH))
+    packings = Path(results_dir) / "packing"
+    write_stamp(stamp, text, lambda: _packings_of_another_deck(packings, digest))
     return stamp
 
 

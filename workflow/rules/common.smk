@@ -2,7 +2,12 @@
 
 from pathlib import Path
 
-from analysis.campaign import packing_params, state_points, validate_config
+from analysis.campaign import (
+    packing_params,
+    state_points,
+    state_points_stamp,
+    validate_config,
+)
 from analysis.steps.import_packing import external_state_points
 
 validate_config(config)
@@ -16,6 +21,11 @@ SWEEP = state_points(config)
 
 #: Every packing the analysis stages run on: the sweep, then imported packings.
 STATE_POINTS = list(SWEEP) + external_state_points(config)
+
+#: Their ids, rewritten (dated now) only when the set changes: an input of every rule that
+#: tabulates all state points, so that an edited sweep makes the new packings also from a
+#: checkout with no .snakemake/ (analysis.campaign.state_points_stamp).
+STATE_POINTS_STAMP = str(state_points_stamp(RESULTS, STATE_POINTS))
 
 #: s(phi_RCP) with its errors, written by rule `s_rcp` and read by every stage that adds
 #: it (equation_of_state, fig1e, fig1, paper_comparison).

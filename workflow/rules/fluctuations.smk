@@ -26,6 +26,7 @@ rule fluctuation_tables:
     input:
         clusters=expand(f"{RESULTS}/fluctuations/{{sp}}/clusters.csv", sp=STATE_POINTS),
         records=expand(f"{RESULTS}/fluctuations/{{sp}}/density.json", sp=STATE_POINTS),
+        state_points_stamp=STATE_POINTS_STAMP,
     output:
         fluctuations=report(
             f"{RESULTS}/tables/fluctuations.csv",
@@ -76,6 +77,7 @@ rule kgamma:
     input:
         dumps=expand(f"{RESULTS}/packing/{{sp}}/final.dump", sp=STATE_POINTS),
         summaries=[packing_files(sp)["summary"] for sp in STATE_POINTS],
+        state_points_stamp=STATE_POINTS_STAMP,
     output:
         table=report(
             f"{RESULTS}/tables/kgamma.csv",

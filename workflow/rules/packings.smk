@@ -77,6 +77,7 @@ rule packings_table:
         homogeneity=expand(
             f"{RESULTS}/homogeneity/{{sp}}/homogeneity.json", sp=STATE_POINTS
         ),
+        state_points_stamp=STATE_POINTS_STAMP,
     output:
         table=report(
             f"{RESULTS}/tables/packings.csv",

@@ -28,6 +28,7 @@ rule shannon_tables:
     input:
         H=expand(f"{RESULTS}/shannon/{{sp}}/H.csv", sp=STATE_POINTS),
         entropy=expand(f"{RESULTS}/shannon/{{sp}}/entropy.csv", sp=STATE_POINTS),
+        state_points_stamp=STATE_POINTS_STAMP,
     output:
         shannon=report(
             f"{RESULTS}/tables/shannon.csv",
