@@ -355,7 +355,8 @@ def state_points_stamp(results_dir, ids) -> Path:
     """
     stamp = Path(results_dir) / "campaign" / "state_points.txt"
     text = "".join(f"{sp}\n" for sp in sorted(ids))
-    write_stamp(stamp, text, stamp.is_file)
+    replaces_a_list = stamp.is_file()
+    write_stamp(stamp, text, lambda: replaces_a_list)
     return stamp
 
 

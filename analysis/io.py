@@ -88,23 +88,22 @@ def atomic_output(path):
 STAMP_EPOCH = 0.0
 
 
-def write_stamp(path, text: str, dated_now) -> bool:
+def write_stamp(path, text: str, dated_now) -> None:
     """Write ``text`` to the stamp file ``path`` (atomically) unless it already holds it.
 
     A stamp is a rule's input that stands for something Snakemake cannot date, such as a
     text or a set: Snakemake reruns the rule when the stamp is newer than its outputs. A
     rewritten stamp is dated now if ``dated_now()`` is true (its dependants rerun), else
     ``STAMP_EPOCH`` (nothing is out of date). ``dated_now`` is called only when the stamp
-    is rewritten. Returns whether it was.
+    is rewritten.
     """
     path = Path(path)
     if path.is_file() and path.read_text() == text:
-        return False
+        return
     with atomic_output(path) as tmp:
         tmp.write_text(text)
         if not dated_now():
             os.utime(tmp, (STAMP_EPOCH, STAMP_EPOCH))
-    return True
 
 
 def _json_default(obj):

@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # docs/paper_scale
 from physics import PLATEAU_FRACTION, PLATEAU_MAX, _log_mean, mu_label  # noqa: E402
 
 
-def state_points(pk: pd.DataFrame) -> pd.DataFrame:
+def seed_table(pk: pd.DataFrame) -> pd.DataFrame:
     """One row per state point of pk with more than one seed: seed statistics."""
     rows = []
     for (mu, gamma, phi_i), g in pk.groupby(["mu", "Gamma", "phi_i"]):
@@ -60,7 +60,7 @@ def state_points(pk: pd.DataFrame) -> pd.DataFrame:
 
 def main(results_dir: str, reference_dir: str) -> None:
     pk = pd.read_csv(Path(results_dir) / "tables" / "packings.csv")
-    sp = state_points(pk[pk.phi_i == 0.4])
+    sp = seed_table(pk[pk.phi_i == 0.4])
     seed_counts = "-".join(sorted({str(int(n)) for n in sp.seeds}))
     out = [
         "# Three seeds at every phi_i = 0.4 state point (N = 10^4)",
