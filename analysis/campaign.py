@@ -225,6 +225,26 @@ def check_programs(config: dict) -> dict:
     return config
 
 
+#: The densest gas at rest that ``jam.in`` can free of overlaps (it fails at 0.62).
+PHI_I_MAX_REST = 0.6
+
+
+def _rule_rest_gas_phi_i(config: dict) -> list[str]:
+    """The gas at rest (random points freed of overlaps) is built up to phi_i = 0.6 only."""
+    if config["protocol"]["gas"] != "rest":
+        return []
+    sw = config["sweep"]
+    too_dense = sorted({p for part in [sw, *sw["extra"]] for p in part["phi_i"]
+                        if p > PHI_I_MAX_REST})  # fmt: skip
+    if too_dense:
+        return [
+            f"config key 'sweep.phi_i': {', '.join(f'{p:g}' for p in too_dense)} above "
+            f"{PHI_I_MAX_REST} with protocol.gas = rest, whose random points cannot be freed "
+            "of overlaps there (rule: phi_i <= 0.6 for the gas at rest)"
+        ]
+    return []
+
+
 def _rule_results_dir_writable(config: dict) -> list[str]:
     """results_dir (or the nearest folder above it that exists) must be writable."""
     path = Path(config["results_dir"]).absolute()
@@ -278,6 +298,7 @@ CROSS_KEY_RULES = [
     _rule_shannon_n_window,
     _rule_unique_state_points,
     _rule_results_dir_writable,
+    _rule_rest_gas_phi_i,
 ]
 
 
@@ -376,6 +397,23 @@ def timestep(protocol: dict, Gamma: float) -> float:
     return float(protocol["timestep"])
 
 
+def fluid_times(protocol: dict, phi_i: float) -> dict[str, float]:
+    """The fluid gas's times at phi_i, as the deck's ``-var`` values (units of d / fluid_speed).
+
+    At or below ``fluid_phi_start`` the fluid is made at phi_i and sampled over
+    ``fluid_sample_time``; there is no compression, so ``fluid_compress_time`` is not
+    passed. Above it (the same test as ``lammps_inputs/gas_fluid.in``), the deck's
+    compression lasts ``fluid_compress_time`` and its stretch at phi_i
+    ``fluid_dense_sample_time``, passed as ``fluid_sample_time``.
+    """
+    if phi_i > protocol["fluid_phi_start"]:
+        return {
+            "fluid_compress_time": protocol["fluid_compress_time"],
+            "fluid_sample_time": protocol["fluid_dense_sample_time"],
+        }
+    return {"fluid_sample_time": protocol["fluid_sample_time"]}
+
+
 def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
     """Everything that determines one packing: the ``params:`` of the ``packing`` rule.
 
@@ -415,15 +453,9 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
     # go only to the packings they act on.
     deck["gas"] = proto["gas"]
     if proto["gas"] != "rest":
-        for key in (
-            "fluid_speed",
-            "fluid_time",
-            "fluid_phi_start",
-            "fluid_compress_time",
-            "fluid_sample_time",
-            "gas_snapshots",
-        ):
+        for key in ("fluid_speed", "fluid_time", "fluid_phi_start", "gas_snapshots"):
             deck[key] = proto[key]
+        deck |= fluid_times(proto, sp["phi_i"])
     if proto["gas"] == "agitated":
         deck["agitate_speed"] = proto["agitate_speed"]
         deck["agitate_damp"] = proto["agitate_damping_time"]

@@ -50,6 +50,13 @@ def test_defaults_are_filled():
     [
         (lambda c: c["sweep"].__setitem__("mu", [0.1, -1.0]), "sweep.mu[1]", "minimum"),
         (lambda c: c["sweep"].__setitem__("phi_i", [0.7]), "sweep.phi_i[0]", "maximum"),
+        (
+            lambda c: c.update(
+                sweep=dict(c["sweep"], phi_i=[0.4, 0.62]), protocol=dict(c["protocol"], gas="rest")
+            ),
+            "sweep.phi_i",
+            "phi_i <= 0.6 for the gas at rest",
+        ),
         (lambda c: c["material"].__setitem__("diamter", 1e-4), "material", "unknown key"),
         (lambda c: c.__setitem__("sweeps", {}), "<top level>", "unknown key"),
         (lambda c: c["sweep"].__setitem__("N", "many"), "sweep.N", "type"),
@@ -130,6 +137,31 @@ def test_packing_params_change_only_with_physics(config):
     assert packing_params(other, sp) == a
     other["material"]["shear_modulus"] = 3.0e10
     assert packing_params(other, sp) != a
+
+
+def test_fluid_times_split_at_fluid_phi_start(config):
+    """Below fluid_phi_start the fluid is sampled over fluid_sample_time and never compressed;
+    above it the deck gets the short compression and the short dense stretch (as its
+    fluid_sample_time), and only those packings change when those keys change."""
+    proto = config["protocol"]
+    assert proto["gas"] == "fluid" and proto["fluid_phi_start"] == 0.45
+    loose = {"mu": 0.5, "Gamma": 1e-5, "phi_i": 0.4, "N": 100, "seed": 1}
+    at_start = dict(loose, phi_i=0.45)
+    dense = dict(loose, phi_i=0.6)
+    for sp in (loose, at_start):
+        deck = packing_params(config, sp)["deck"]
+        assert deck["fluid_sample_time"] == proto["fluid_sample_time"] == 10
+        assert "fluid_compress_time" not in deck
+    deck = packing_params(config, dense)["deck"]
+    assert deck["fluid_compress_time"] == proto["fluid_compress_time"] == 0.2
+    assert deck["fluid_sample_time"] == proto["fluid_dense_sample_time"] == 0.2
+    before = {k: packing_params(config, sp) for k, sp in (("loose", loose), ("dense", dense))}
+    other = copy.deepcopy(config)
+    other["protocol"].update(fluid_compress_time=1.0, fluid_dense_sample_time=1.0)
+    assert packing_params(other, loose) == before["loose"]
+    assert packing_params(other, dense)["deck"]["fluid_sample_time"] == 1.0
+    other["protocol"]["gas"] = "rest"
+    assert not {k for k in packing_params(other, dense)["deck"] if k.startswith("fluid")}
 
 
 def test_timestep_by_Gamma_overrides_only_its_rate(config):

@@ -32,8 +32,9 @@ def _config(gas: str, phi_i: float, **protocol) -> dict:
     with open(ROOT / "config.yaml") as fh:
         cfg = yaml.safe_load(fh)
     cfg["sweep"].update({"N": 300, "mu": [0.0], "Gamma": [1e-3], "phi_i": [phi_i], "seeds": [2]})
-    # Short fluid times (units of d / fluid_speed) keep the runs to seconds.
-    cfg["protocol"] = {"gas": gas, "fluid_time": 10, "fluid_compress_time": 5, **protocol}
+    # A short equilibration (units of d / fluid_speed) keeps the runs to seconds; above
+    # fluid_phi_start the compression and stretch are the schema's (0.2 + 0.2 d / v).
+    cfg["protocol"] = {"gas": gas, "fluid_time": 10, **protocol}
     return validate_config(cfg)
 
 

@@ -90,12 +90,14 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: number, minimum: 0.05, maximum: 0.6}
+        items: {type: number, minimum: 0.05, maximum: 0.62}
         default: [0.4]
         description: >
-          Initial (gas) volume fractions. At most 0.6: the gas of random points freed of
-          overlaps by a soft repulsion is built at phi_i = 0.6 and fails at 0.62 (measured
-          at N = 150 and 1000, tests/test_reliability.py).
+          Initial (gas) volume fractions. At most 0.62 (the fluid gas, whose overlaps left
+          at rest are removed at 0.62 and not at 0.63, N = 3000) and at most 0.6 for
+          protocol.gas = rest (the gas of random points freed of overlaps by a soft
+          repulsion is built at phi_i = 0.6 and fails at 0.62, measured at N = 150 and
+          1000, tests/test_reliability.py).
       seeds: &sweep_seeds
         type: array
         minItems: 1
@@ -188,19 +190,32 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 100000
-        default: 10
+        default: 0.2
         description: >
           gas fluid/agitated, phi_i > fluid_phi_start: duration of the frictionless
           compression of the fluid to phi_i (thermostatted at fluid_speed), units of
-          d / fluid_speed; short, so that the fluid has no time to crystallise.
+          d / fluid_speed. Short, so that the metastable fluid above the freezing density
+          neither crystallises nor ages: the longer it spends there, the denser it jams
+          (mu = 0, phi_i = 0.6, N = 3000: phi = 0.637 after 0.2 + 0.2 d / v of compression
+          and stretch, 0.6425 after 1 + 1, 0.6468 after 10 + 10; docs/protocol_study.md).
       fluid_sample_time:
         type: number
         exclusiveMinimum: 0
         maximum: 100000
         default: 10
         description: >
-          gas fluid/agitated: the gas_snapshots configurations are dumped evenly over this
-          final NVE stretch at phi_i, units of d / fluid_speed.
+          gas fluid/agitated, phi_i <= fluid_phi_start (the stable fluid): the
+          gas_snapshots configurations are dumped evenly over this final NVE stretch at
+          phi_i, units of d / fluid_speed.
+      fluid_dense_sample_time:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100000
+        default: 0.2
+        description: >
+          gas fluid/agitated, phi_i > fluid_phi_start: fluid_sample_time's stretch for the
+          metastable fluid, short for the reason given under fluid_compress_time; units of
+          d / fluid_speed. The deck receives it as fluid_sample_time.
       agitate_speed:
         type: number
         exclusiveMinimum: 0
