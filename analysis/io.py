@@ -118,21 +118,22 @@ def _json_default(obj):
     raise TypeError(f"not JSON serialisable: {type(obj)}")
 
 
-def _clean_json(obj):
-    """Map non-finite floats to strings so the JSON stays standard ('inf', 'nan')."""
+def clean_json(obj):
+    """``obj`` with non-finite floats mapped to strings so the JSON stays standard ('inf',
+    'nan'), as every JSON file of the workflow writes them."""
     if isinstance(obj, float | np.floating) and not math.isfinite(obj):
         return "inf" if obj > 0 else ("-inf" if obj < 0 else "nan")
     if isinstance(obj, Mapping):
-        return {str(k): _clean_json(v) for k, v in obj.items()}
+        return {str(k): clean_json(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [_clean_json(v) for v in obj]
+        return [clean_json(v) for v in obj]
     return obj
 
 
 def atomic_write_json(obj: Mapping[str, Any], path) -> None:
     """Write ``obj`` as indented JSON, atomically. Infinite floats become the string 'inf'."""
     with atomic_output(path) as tmp, open(tmp, "w") as fh:
-        json.dump(_clean_json(obj), fh, indent=2, sort_keys=False, default=_json_default)
+        json.dump(clean_json(obj), fh, indent=2, sort_keys=False, default=_json_default)
         fh.write("\n")
 
 

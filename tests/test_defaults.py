@@ -14,13 +14,13 @@ import copy
 import importlib
 import math
 import pkgutil
-import re
 from pathlib import Path
 
 import yaml
 
 import analysis.steps
 from analysis.campaign import load_schema, packing_params, state_points, validate_config
+from analysis.steps.packing import deck_index_defaults
 
 ROOT = Path(__file__).resolve().parent.parent
 DECK = ROOT / "lammps_inputs" / "jam.in"
@@ -35,8 +35,7 @@ def _user_config() -> dict:
 
 
 def _deck_index_defaults() -> dict[str, str]:
-    pattern = re.compile(r"^variable\s+(\w+)\s+index\s+(\S+)", re.MULTILINE)
-    return dict(pattern.findall(DECK.read_text()))
+    return deck_index_defaults(DECK)
 
 
 def test_schema_defaults_are_the_default_campaign():

@@ -28,6 +28,7 @@ from analysis.steps.packing import (
     newest_checkpoint,
     packing,
     packings_table,
+    params_stamp,
     read_progress,
 )
 
@@ -211,6 +212,50 @@ def test_deck_stamp_follows_the_text_of_the_deck_and_its_includes(tmp_path):
     (deck_dir / "gas_fluid.in").write_text("velocity all create 1 1\n")
     deck_stamp(results, deck)
     assert stamp.read_text().split()[0] == first and stamp.stat().st_mtime == STAMP_EPOCH
+
+
+def test_params_stamp_is_dated_now_only_when_a_made_packing_has_other_params(tmp_path):
+    """Rewritten only when the params change; dated now only if the packing exists and its
+    summary.json records other params than the deck will get (deck index defaults filled in,
+    so a -var that is no longer passed where it sat at its default is no change)."""
+    cfg = tiny_config(mu=[float("inf")])
+    ((sp_id, sp),) = state_points(cfg).items()
+    params = packing_params(cfg, sp)
+    results = tmp_path / "results"
+    stamp = params_stamp(results, sp_id, params)
+    assert stamp == results / "campaign" / "params" / f"{sp_id}.json"
+    assert json.loads(stamp.read_text())["state_point"]["mu"] == "inf"
+    assert stamp.stat().st_mtime == STAMP_EPOCH  # no packing yet
+    # a packing made with these params (as summary.json writes them: inf as "inf"), and the
+    # stamp lost (a results_dir from before the stamp): written dated 1970
+    made = results / "packing" / sp_id
+    made.mkdir(parents=True)
+    recorded = copy.deepcopy(params)
+    recorded["state_point"]["mu"] = "inf"
+    recorded["deck"]["fluid_compress_time"] = 10  # not passed at phi_i = 0.4: the deck's index
+    (made / "summary.json").write_text(json.dumps({"params": recorded}))
+    stamp.unlink()
+    params_stamp(results, sp_id, params)
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    # a fresh clone: same params -> left alone
+    params_stamp(results, sp_id, params)
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    # an edited material key: the packing is out of date
+    other = copy.deepcopy(cfg)
+    other["material"]["restitution"] = 0.9
+    before = time.time()
+    params_stamp(results, sp_id, packing_params(other, sp))
+    assert json.loads(stamp.read_text())["deck"]["e_rest"] == 0.9
+    assert stamp.stat().st_mtime >= before - 1
+    # undone before the packing was remade: up to date again
+    params_stamp(results, sp_id, params)
+    assert stamp.stat().st_mtime == STAMP_EPOCH
+    # a -var at another value than the deck's default where it was not passed: out of date
+    recorded["deck"]["fluid_compress_time"] = 5
+    (made / "summary.json").write_text(json.dumps({"params": recorded}))
+    stamp.unlink()
+    params_stamp(results, sp_id, params)
+    assert stamp.stat().st_mtime >= before - 1
 
 
 def test_same_seed_same_packing(frictionless_run, tmp_path):

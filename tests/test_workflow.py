@@ -255,6 +255,15 @@ def test_a_fresh_clone_resumes_and_an_edited_deck_reruns(tmp_path):
     assert "packing" in planned()
     gas.write_text(text)
     assert planned() == []
+    # An edited material key reruns the packings, with no .snakemake/ to hold the params
+    # (analysis.steps.packing.params_stamp); undone before they rerun, nothing is planned.
+    config_text = (campaign / "config.yaml").read_text()
+    cfg = yaml.safe_load(config_text)
+    cfg.setdefault("material", {})["restitution"] = 0.5
+    (campaign / "config.yaml").write_text(yaml.safe_dump(cfg))
+    assert "packing" in planned()
+    (campaign / "config.yaml").write_text(config_text)
+    assert planned() == []
     # An added seed: its packing is made and the table redone, with no .snakemake/ to say
     # that the table's inputs changed (analysis.campaign.state_points_stamp).
     cfg = yaml.safe_load((campaign / "config.yaml").read_text())

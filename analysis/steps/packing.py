@@ -52,6 +52,7 @@ from analysis.io import (
     STATE_POINT_COLUMNS,
     atomic_write_csv,
     atomic_write_json,
+    clean_json,
     read_json,
     read_packing,
     sha256_file,
@@ -289,6 +290,61 @@ def deck_stamp(results_dir, deck: Path = DECK) -> Path:
     text = f"{digest}  {' '.join(files)}\n"
     packings = Path(results_dir) / "packing"
     write_stamp(stamp, text, lambda: _packings_of_another_deck(packings, digest))
+    return stamp
+
+
+def deck_index_defaults(deck: Path = DECK) -> dict[str, str]:
+    """``{name: value}`` of the deck's ``variable <name> index <value>`` lines: what LAMMPS
+    uses for a ``-var`` the workflow does not pass (values as written in the deck)."""
+    pattern = re.compile(r"^variable\s+(\w+)\s+index\s+(\S+)", re.MULTILINE)
+    return dict(pattern.findall(Path(deck).read_text()))
+
+
+def _var_value(value) -> float | str:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return str(value)
+
+
+def effective_params(params: dict[str, Any], index: dict[str, str]) -> dict[str, Any]:
+    """``params`` (``packing_params``, or a summary.json's ``params``) as LAMMPS sees them: the
+    state point, and every deck variable with the deck's ``index`` default for those not
+    passed, as floats where they are numbers. Two packings with equal effective params ran
+    the same deck on the same -var values."""
+    deck = {**index, **params["deck"]}
+    return {
+        "state_point": {k: _var_value(v) for k, v in params["state_point"].items()},
+        "deck": {k: _var_value(v) for k, v in deck.items()},
+    }
+
+
+def params_stamp(results_dir, sp_id: str, params: dict[str, Any], deck: Path = DECK) -> Path:
+    """``{results_dir}/campaign/params/{sp_id}.json``, an input of rule ``packing``: the
+    packing's ``params`` (``analysis.campaign.packing_params``), rewritten only when they change.
+
+    Snakemake learns that a rule's ``params:`` changed only from its metadata in
+    ``.snakemake/`` of the checkout, so from a fresh clone an edited protocol or material
+    key reran no packing. A rewritten stamp is dated now if the packing exists and its
+    summary.json records other params (compared as ``effective_params``, so that a -var no
+    longer passed where it never acted, at its deck default, is no change); else
+    ``STAMP_EPOCH``. Called when the workflow is parsed, dry runs included.
+    """
+    stamp = Path(results_dir) / "campaign" / "params" / f"{sp_id}.json"
+    text = json.dumps(clean_json(params), sort_keys=True, indent=1) + "\n"
+    summary = Path(results_dir) / "packing" / sp_id / "summary.json"
+
+    def made_with_other_params() -> bool:
+        if not summary.is_file():
+            return False  # nothing to compare with: the packing is made anyway
+        try:
+            made = read_json(summary)["params"]
+        except (OSError, ValueError, KeyError):
+            return True  # unreadable: rerun it
+        index = deck_index_defaults(deck)
+        return effective_params(made, index) != effective_params(clean_json(params), index)
+
+    write_stamp(stamp, text, made_with_other_params)
     return stamp
 
 

@@ -2,13 +2,20 @@
 
 from analysis.campaign import check_programs
 from analysis.steps.characterise import characterise_criteria
-from analysis.steps.packing import deck_stamp
+from analysis.steps.packing import deck_stamp, params_stamp
 
 #: The LAMMPS deck; its gas include files (gas_*.in) sit beside it.
 DECK = Path(workflow.basedir) / "lammps_inputs" / "jam.in"
 #: The deck's sha256, rewritten only when the deck changes: packings rerun after an edit of
 #: the deck, not after a fresh clone (analysis.steps.packing.deck_stamp).
 DECK_STAMP = str(deck_stamp(RESULTS, DECK))
+#: Each packing's params, rewritten only when they change: an edited protocol or material
+#: key reruns its packings also from a checkout with no .snakemake/
+#: (analysis.steps.packing.params_stamp).
+PARAMS_STAMPS = {
+    sp: str(params_stamp(RESULTS, sp, packing_params(config, SWEEP[sp]), DECK))
+    for sp in SWEEP
+}
 
 
 onstart:
@@ -23,6 +30,8 @@ rule packing:
         # stamp (analysis.steps.packing.deck_stamp)
         deck=ancient(str(DECK)),
         deck_stamp=DECK_STAMP,
+        # its params: Snakemake compares them only with the .snakemake/ of the checkout
+        params_stamp=lambda wildcards: PARAMS_STAMPS[wildcards.sp],
     output:
         dump=f"{RESULTS}/packing/{{sp}}/final.dump",
         contacts=f"{RESULTS}/packing/{{sp}}/contacts.dump",
