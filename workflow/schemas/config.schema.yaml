@@ -146,8 +146,9 @@ properties:
         description: >
           The initial gas (lammps_inputs/gas_<gas>.in). The default is fluid: it is the
           paper's "gas at phi_i" (S(k_min) 0.046-0.052 at phi_i = 0.4, near the hard-sphere
-          fluid's 0.043), it makes phi_i a working protocol axis (at mu = inf a fluid at
-          phi_i = 0.55 jams at phi = 0.626, a gas at rest at 0.583), and it gives slightly
+          fluid's 0.043), it makes phi_i a working protocol axis up to 0.62 (mu = inf,
+          Gamma = 1e-4, N = 3000: from phi_i = 0.55 a fluid jams at phi = 0.620, a gas at
+          rest at 0.607; from 0.62, which only the fluid reaches, at 0.6365), and it gives slightly
           more homogeneous loose packings (docs/protocol_study.md). rest: random points with their
           overlaps removed (S(k_min) ~ 1, far from a fluid). fluid: an equilibrated
           elastic, frictionless Hertz fluid at phi_i (fluid_* keys; above fluid_phi_start
