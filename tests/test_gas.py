@@ -90,6 +90,23 @@ def test_fluid_gas_above_freezing(tmp_path):
     assert row["gas_Q6"] == pytest.approx(gas["Q6"])
 
 
+def test_fluid_gas_at_the_densest_phi_i(tmp_path):
+    # phi_i = 0.62, the schema's maximum for the fluid (the gas at rest stops at 0.6): the
+    # fluid compressed from 0.45 in 0.2 d/v is freed of its overlaps at rest, stays
+    # amorphous (Q6 far below FCC's 0.5745; 0.043 at N = 300) and jams, frictionless, as
+    # an isostatic packing denser than the gas.
+    cfg = _config("fluid", 0.62)
+    assert packing_params(cfg, next(iter(state_points(cfg).values())))["deck"][
+        "fluid_compress_time"
+    ] == pytest.approx(0.2)
+    _, out, s = _run(tmp_path, cfg)
+    assert s["gas"]["snapshots"] == 10 and 0 < s["gas"]["Q6"] < 0.2
+    assert 0 < s["gas"]["S_kmin"] < 0.1
+    assert 0.62 < s["phi"] < 0.66 and 5.5 < s["Z"] < 6.5
+    with pytest.raises(Exception, match="phi_i <= 0.6 for the gas at rest"):
+        _config("rest", 0.62)
+
+
 def test_rest_gas_is_random_points(tmp_path):
     # gas = rest must reach the deck although the deck's own default is the fluid: one
     # configuration of random points with the overlaps removed (S(k_min) 0.2 at N = 200,
