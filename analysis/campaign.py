@@ -233,14 +233,13 @@ def _rule_rest_gas_phi_i(config: dict) -> list[str]:
     """The gas at rest (random points freed of overlaps) is built up to phi_i = 0.6 only."""
     if config["protocol"]["gas"] != "rest":
         return []
-    sw = config["sweep"]
-    too_dense = sorted({p for part in [sw, *sw["extra"]] for p in part["phi_i"]
-                        if p > PHI_I_MAX_REST})  # fmt: skip
+    phi_i = {sp["phi_i"] for sp in state_points(config).values()}
+    too_dense = sorted(p for p in phi_i if p > PHI_I_MAX_REST)
     if too_dense:
         return [
             f"config key 'sweep.phi_i': {', '.join(f'{p:g}' for p in too_dense)} above "
             f"{PHI_I_MAX_REST} with protocol.gas = rest, whose random points cannot be freed "
-            "of overlaps there (rule: phi_i <= 0.6 for the gas at rest)"
+            f"of overlaps there (rule: phi_i <= {PHI_I_MAX_REST:g} for the gas at rest)"
         ]
     return []
 

@@ -34,10 +34,6 @@ def _user_config() -> dict:
     return yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
-def _deck_index_defaults() -> dict[str, str]:
-    return deck_index_defaults(DECK)
-
-
 def test_schema_defaults_are_the_default_campaign():
     from_schema = _default_config()
     from_file = validate_config(copy.deepcopy(_user_config()))
@@ -64,7 +60,7 @@ def test_deck_index_defaults_equal_the_schema():
     config = _default_config()
     first = next(iter(state_points(config).values()))
     passed = packing_params(config, first)["deck"]
-    index = _deck_index_defaults()
+    index = deck_index_defaults(DECK)
     missing = sorted(set(passed) - set(index))
     assert not missing, f"-var keys without an index default in jam.in: {missing}"
     wrong = {k: (index[k], v) for k, v in passed.items() if not _equal(index[k], v)}
