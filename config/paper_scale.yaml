@@ -1,9 +1,11 @@
 # The paper-scale campaign of issue 12 (Briscoe, Song, Wang, Makse at N = 10,000):
 #   python3 -m snakemake --cores 2 --configfile config/paper_scale.yaml
-# 5 mu x 3 Gamma x 4 phi_i at seed 1 (60 packings), plus seeds 2 and 3 at every phi_i = 0.4
-# state point (30 more): 90 packings, every stage. The protocol is the schema's default
-# (fluid gas, restitution 0.3; above fluid_phi_start a 0.2 + 0.2 d/v preparation, so that
-# mu = 0 jams at RCP from every phi_i; docs/protocol_study.md) with dt = 1.0 t0.
+# 5 mu x 3 Gamma x 4 phi_i at seed 1 (60 packings), plus seeds 2 and 3 at one protocol per
+# mu (Gamma = 1e-5, phi_i = 0.4; 10 more): 70 packings, every stage. Seeds 2 and 3 at the
+# other phi_i = 0.4 state points, whose protocol this campaign shares, are
+# docs/paper_scale/seeds/. The protocol is the schema's default (fluid gas, restitution 0.3;
+# above fluid_phi_start a 0.2 + 0.2 d/v preparation, so that mu = 0 jams at RCP from every
+# phi_i; docs/protocol_study.md) with dt = 1.0 t0.
 # phi_i = 0.62 is what brings the frictional Z lines to RCP (mu = inf, N = 3000: phi = 0.637).
 # Put results_dir outside the work tree (e.g. --config results_dir=$HOME/results/paper_scale)
 # so that an interrupted campaign can be resumed by a later run. Cost: BENCHMARKS.md.
@@ -14,7 +16,7 @@ sweep:
   phi_i: [0.4, 0.55, 0.6, 0.62]
   seeds: [1]
   extra:
-    - {mu: [0.0, 0.1, 0.3, 1.0, .inf], Gamma: [1.0e-4, 1.0e-5, 1.0e-6], phi_i: [0.4], seeds: [2, 3]}
+    - {mu: [0.0, 0.1, 0.3, 1.0, .inf], Gamma: [1.0e-5], phi_i: [0.4], seeds: [2, 3]}
 jamming:
   max_refinements: 200
   max_steps: 100000000

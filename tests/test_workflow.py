@@ -59,11 +59,11 @@ def test_dry_run_paper_campaign():
 
 
 def test_dry_run_paper_scale_campaign():
-    """config/paper_scale.yaml: 60 packings of the product plus 30 replicas (sweep.extra)."""
+    """config/paper_scale.yaml: 60 packings of the product plus 10 replicas (sweep.extra)."""
     proc = smk("-n", "--cores", "2", "--forceall", "--configfile", "config/paper_scale.yaml")
     out = proc.stdout + proc.stderr
     line = next(ln for ln in out.splitlines() if ln.strip().startswith("packing "))
-    assert int(line.split()[-1]) == 5 * 3 * 4 + 5 * 3 * 2
+    assert int(line.split()[-1]) == 5 * 3 * 4 + 5 * 2
 
 
 def test_bad_config_stops_before_any_job(tmp_path):
