@@ -1,0 +1,105 @@
+"""The campaign's tables over the mu lines it has finished, while the rest is still running.
+
+    python3 docs/paper_scale/v3/finished_lines.py CAMPAIGN_FILE RESULTS_DIR OUT_DIR
+
+Reads the sweep of CAMPAIGN_FILE (merged over config.yaml, validated as the workflow does),
+and finds each mu whose state points (seed 1 and sweep.extra) all have their per-packing
+outputs in RESULTS_DIR (characterise, fluctuations, homogeneity and shannon). It copies
+those state points' directories, with their dates (cp -a), into OUT_DIR, and writes
+OUT_DIR/finished_lines.yaml: CAMPAIGN_FILE with sweep.mu (and every sweep.extra's mu)
+restricted to the finished lines. Then
+
+    python3 -m snakemake --cores 2 --configfile OUT_DIR/finished_lines.yaml \
+        --config results_dir=OUT_DIR
+
+makes only the aggregate rules (a dry run shows no packing), and their tables carry the
+restricted sweep in their provenance. A study script beside the workflow: nothing of the
+workflow reads it, and RESULTS_DIR is only read.
+"""
+
+import copy
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import yaml
+
+from analysis.campaign import state_points, validate_config
+
+# per-packing outputs of the workflow's rules, relative to results_dir/<step>/<sp>/
+STEPS = {
+    "characterise": "characterise.json",
+    "fluctuations": "density.json",
+    "homogeneity": "homogeneity.json",
+    "shannon": "entropy.csv",
+}
+# what a state point has in results_dir: its outputs, benchmark files and logs
+COPY = [f"{top}{step}" for top in ("", "benchmarks/", "logs/") for step in ("packing", *STEPS)]
+
+
+def _merge(base: dict, over: dict) -> dict:
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
+    return base
+
+
+def _same_mu(a: float, b: float) -> bool:
+    return (math.isinf(a) and math.isinf(b)) or a == b
+
+
+def load_campaign(campaign_file: str) -> tuple[dict, dict]:
+    """(the campaign file as written, the config the workflow runs: it over config.yaml)."""
+    campaign = yaml.safe_load(Path(campaign_file).read_text())
+    base = yaml.safe_load(Path("config.yaml").read_text())
+    return campaign, validate_config(_merge(base, copy.deepcopy(campaign)))
+
+
+def main(campaign_file: str, results_dir: str, out_dir: str) -> None:
+    campaign, config = load_campaign(campaign_file)
+    root, out = Path(results_dir), Path(out_dir)
+    sps = state_points(config)
+
+    def done(sp: str) -> bool:
+        return all((root / step / sp / name).is_file() for step, name in STEPS.items())
+
+    finished = [
+        mu
+        for mu in config["sweep"]["mu"]
+        if all(done(sp) for sp, v in sps.items() if _same_mu(v["mu"], mu))
+    ]
+    if not finished:
+        sys.exit(f"{results_dir}: no mu line of {campaign_file} is finished")
+    for sp, v in sps.items():
+        if not any(_same_mu(v["mu"], mu) for mu in finished):
+            continue
+        for step in COPY:
+            src = root / step / sp
+            for path in [src] + sorted(root.glob(f"{step}/{sp}.*")):
+                if path.exists():
+                    dst = out / path.relative_to(root)
+                    dst.parent.mkdir(parents=True, exist_ok=True)
+                    if path.is_dir():
+                        shutil.copytree(path, dst, copy_function=shutil.copy2, dirs_exist_ok=True)
+                    else:
+                        shutil.copy2(path, dst)
+    restricted = dict(campaign)
+    restricted["sweep"] = dict(campaign["sweep"], mu=finished)
+    restricted["sweep"]["extra"] = [
+        dict(e, mu=[m for m in e["mu"] if any(_same_mu(m, f) for f in finished)])
+        for e in campaign["sweep"].get("extra", [])
+    ]
+    restricted["sweep"]["extra"] = [e for e in restricted["sweep"]["extra"] if e["mu"]]
+    text = (
+        f"# {campaign_file} restricted to its finished mu lines in {results_dir}\n"
+        f"# (docs/paper_scale/v3/finished_lines.py)\n" + yaml.safe_dump(restricted, sort_keys=False)
+    )
+    (out / "finished_lines.yaml").write_text(text)
+    print(f"finished mu lines: {finished}; wrote {out / 'finished_lines.yaml'}")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
