@@ -1,6 +1,7 @@
 #!/bin/bash
 # Collect a finished campaign's committed record into docs/paper_scale/ (issue 12, item 7):
-#   docs/paper_scale/collect.sh RESULTS_DIR
+#   docs/paper_scale/collect.sh RESULTS_DIR [OUT_DIR]
+# (OUT_DIR, default docs/paper_scale, for a record kept beside it, e.g. docs/paper_scale/v3/)
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
@@ -9,8 +10,9 @@
 # sigma2_form.md (sigma2_form.py) and cost.md (benchmarks/campaign_cost.py). Run from the
 # repository root.
 set -euo pipefail
-results=${1:?usage: docs/paper_scale/collect.sh RESULTS_DIR}
-out=docs/paper_scale
+results=${1:?usage: docs/paper_scale/collect.sh RESULTS_DIR [OUT_DIR]}
+out=${2:-docs/paper_scale}
+here=docs/paper_scale
 test -f "$results/tables/paper_comparison.csv" || { echo "$results: campaign not finished (no tables/paper_comparison.csv)" >&2; exit 1; }
 mkdir -p "$out/tables"
 cp "$results"/tables/*.csv "$results"/tables/*.json "$out/tables/"
@@ -22,15 +24,15 @@ for fig in phase_diagram rlp; do cp "$results/figures/$fig.png" "$out/$fig.png";
 python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').convert('RGB').resize((1500, 900)).quantize(128).save('$out/fig1.png', optimize=True)"
 # write NAME.md from a script's stdout, whole or not at all: render NAME SCRIPT ARGS...
 render() { local name=$1; shift; python3 "$@" > "$out/$name.md.tmp" && mv "$out/$name.md.tmp" "$out/$name.md"; }
-render physics "$out/physics.py" "$results"
-render crystallinity "$out/crystallinity.py" "$results"
-render force_balance "$out/force_balance.py" "$results"
+render physics "$here/physics.py" "$results"
+render crystallinity "$here/crystallinity.py" "$results"
+render force_balance "$here/force_balance.py" "$results"
 # history.md adds the further seeds of history_seeds/ (its README: how they were made)
-render history "$out/history.py" "$results" "$out/history_seeds"
+render history "$here/history.py" "$results" "$here/history_seeds"
 # n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
-render n_stability "$out/n_stability.py" "$results" "$out/n3000"
+render n_stability "$here/n_stability.py" "$results" "$here/n3000"
 # n_stability_5e4.md: the mu = 0.3 line at N = 5 x 10^4 of n5e4/line/ against this campaign
-render n_stability_5e4 "$out/n_stability.py" "$out/n5e4/line" "$results"
-render sigma2_form "$out/sigma2_form.py" "$results"
+render n_stability_5e4 "$here/n_stability.py" "$here/n5e4/line" "$results"
+render sigma2_form "$here/sigma2_form.py" "$results"
 render cost benchmarks/campaign_cost.py "$results"
 echo "collected $results into $out"
