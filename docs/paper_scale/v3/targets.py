@@ -5,12 +5,13 @@
 Writes OUT_DIR/group1.txt ... group5.txt, each the space-separated outputs of rules
 characterise, fluctuations, homogeneity and shannon of its state points under RESULTS_DIR:
 
-1. mu = inf, seed 1;  2. mu = 0, seed 1;  3. mu = 0.3, every seed, and the further seeds of
-mu = inf and 0;  4. mu = 0.1, every seed;  5. mu = 1, every seed.
+1. mu = inf, seed 1;  2. mu = 0 at phi_i = 0.4, seed 1 (RCP and s(phi_RCP));  3. mu = 0.3,
+seed 1;  4. mu = 0.1, seed 1, and the further seeds of mu = inf;  5. everything else (mu = 1,
+the dense mu = 0 packings, the other seeds),
 
-so that whole mu lines finish first (docs/paper_scale/v3/README.md). Groups 1-3 hold the
-lines that matter most: both ends of the phase diagram (mu = inf and the RCP line mu = 0,
-which also gives s(phi_RCP)) and one intermediate friction.
+so that whole frictional Z lines finish first (docs/paper_scale/v3/README.md). The dense
+mu = 0 packings come last: they are the slowest (15-20 min each at N = 10^4) and all jam at
+RCP, which the phi_i = 0.4 ones already give.
 """
 
 import math
@@ -28,10 +29,10 @@ def _is(mu: float, value: float) -> bool:
 
 GROUPS = [
     lambda v: _is(v["mu"], math.inf) and v["seed"] == 1,
-    lambda v: _is(v["mu"], 0.0) and v["seed"] == 1,
-    lambda v: _is(v["mu"], 0.3) or (v["seed"] > 1 and (_is(v["mu"], math.inf) or v["mu"] == 0)),
-    lambda v: _is(v["mu"], 0.1),
-    lambda v: _is(v["mu"], 1.0),
+    lambda v: v["mu"] == 0 and v["phi_i"] == 0.4 and v["seed"] == 1,
+    lambda v: v["mu"] == 0.3 and v["seed"] == 1,
+    lambda v: (v["mu"] == 0.1 and v["seed"] == 1) or _is(v["mu"], math.inf),
+    lambda v: True,
 ]
 
 
