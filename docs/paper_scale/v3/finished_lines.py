@@ -2,12 +2,13 @@
 
     python3 docs/paper_scale/v3/finished_lines.py CAMPAIGN_FILE RESULTS_DIR OUT_DIR
 
-Reads the sweep of CAMPAIGN_FILE (merged over config.yaml, validated as the workflow does),
-and finds each mu whose state points (seed 1 and sweep.extra) all have their per-packing
-outputs in RESULTS_DIR (characterise, fluctuations, homogeneity and shannon). It copies
-those state points' directories, with their dates (cp -a), into OUT_DIR, and writes
-OUT_DIR/finished_lines.yaml: CAMPAIGN_FILE with sweep.mu (and every sweep.extra's mu)
-restricted to the finished lines. Then
+Reads the sweep of CAMPAIGN_FILE (merged over config.yaml, validated as the workflow does)
+and finds every state point that has its per-packing outputs in RESULTS_DIR (characterise,
+fluctuations, homogeneity and shannon). It copies those state points' directories, with
+their dates, into OUT_DIR, and writes OUT_DIR/finished_lines.yaml: CAMPAIGN_FILE with
+sweep.mu restricted to the mu lines whose whole product (Gamma x phi_i x seeds) is
+finished, and sweep.extra replaced by one entry for each other finished state point (the
+further seeds, and the finished part of an unfinished line). Then
 
     python3 -m snakemake --cores 2 --configfile OUT_DIR/finished_lines.yaml \
         --config results_dir=OUT_DIR
@@ -66,19 +67,19 @@ def main(campaign_file: str, results_dir: str, out_dir: str) -> None:
     def done(sp: str) -> bool:
         return all((root / step / sp / name).is_file() for step, name in STEPS.items())
 
-    finished = [
+    finished = {sp for sp in sps if done(sp)}
+    product = state_points({**config, "sweep": {**config["sweep"], "extra": []}})
+    complete = [
         mu
         for mu in config["sweep"]["mu"]
-        if all(done(sp) for sp, v in sps.items() if _same_mu(v["mu"], mu))
+        if all(sp in finished for sp, v in product.items() if _same_mu(v["mu"], mu))
     ]
-    if not finished:
+    if not complete:
         sys.exit(f"{results_dir}: no mu line of {campaign_file} is finished")
-    for sp, v in sps.items():
-        if not any(_same_mu(v["mu"], mu) for mu in finished):
-            continue
+    in_product = {sp for sp, v in product.items() if any(_same_mu(v["mu"], m) for m in complete)}
+    for sp in sorted(finished):
         for step in COPY:
-            src = root / step / sp
-            for path in [src] + sorted(root.glob(f"{step}/{sp}.*")):
+            for path in [root / step / sp, *sorted(root.glob(f"{step}/{sp}.*"))]:
                 if path.exists():
                     dst = out / path.relative_to(root)
                     dst.parent.mkdir(parents=True, exist_ok=True)
@@ -86,19 +87,23 @@ def main(campaign_file: str, results_dir: str, out_dir: str) -> None:
                         shutil.copytree(path, dst, copy_function=shutil.copy2, dirs_exist_ok=True)
                     else:
                         shutil.copy2(path, dst)
-    restricted = dict(campaign)
-    restricted["sweep"] = dict(campaign["sweep"], mu=finished)
-    restricted["sweep"]["extra"] = [
-        dict(e, mu=[m for m in e["mu"] if any(_same_mu(m, f) for f in finished)])
-        for e in campaign["sweep"].get("extra", [])
+    extra = [
+        {"mu": [v["mu"]], "Gamma": [v["Gamma"]], "phi_i": [v["phi_i"]], "seeds": [v["seed"]]}
+        for sp, v in sps.items()
+        if sp in finished and sp not in in_product
     ]
-    restricted["sweep"]["extra"] = [e for e in restricted["sweep"]["extra"] if e["mu"]]
+    restricted = dict(campaign)
+    restricted["sweep"] = {**campaign["sweep"], "mu": complete, "extra": extra}
+    partial = sorted({sps[sp]["mu"] for sp in finished} - set(complete))
     text = (
         f"# {campaign_file} restricted to its finished mu lines in {results_dir}\n"
         f"# (docs/paper_scale/v3/finished_lines.py)\n" + yaml.safe_dump(restricted, sort_keys=False)
     )
     (out / "finished_lines.yaml").write_text(text)
-    print(f"finished mu lines: {finished}; wrote {out / 'finished_lines.yaml'}")
+    print(
+        f"{len(finished)} of {len(sps)} state points finished; whole lines mu = {complete}, "
+        f"part of mu = {partial}; wrote {out / 'finished_lines.yaml'}"
+    )
 
 
 if __name__ == "__main__":
