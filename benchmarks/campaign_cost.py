@@ -7,7 +7,14 @@ and ``cpu_time``, seconds) of the rules that have them (packing, fluctuations, s
 the state point of each from its id (``mu.._Gamma.._phii.._N.._seed..``), and prints
 
 1. per rule, N and Gamma: packings, median / min / max wall time, total wall and CPU time;
-2. per rule: the totals.
+2. per rule: the totals;
+3. the share of the gas in the packings' LAMMPS time, from ``<results>/logs/packing/<sp>.log``
+   (the loop times before the first checkpoint of stage compress, against all loop times),
+   and what it would be if each distinct gas were made once. Two packings share a gas when
+   their deck parameters agree except those that act only from the compression on
+   (``COMPRESSION_KEYS``): friction and dissipation come on when compression starts, and
+   the gas diagnostics of packings.csv (gas_S_kmin) are the same for every mu and Gamma at
+   one phi_i, seed and timestep.
 
 Wall times on a shared machine depend on its load (the ``mean_load`` column, in % of one
 core, is printed as its median); compare CPU times between runs.
@@ -15,6 +22,7 @@ core, is printed as its median); compare CPU times between runs.
 
 from __future__ import annotations
 
+import json
 import re
 import sys
 from pathlib import Path
@@ -49,6 +57,56 @@ def read_benchmarks(results: Path) -> pd.DataFrame:
             )  # fmt: skip
         )
     return pd.DataFrame(rows)
+
+
+# deck parameters that act only from the compression on (see the docstring, item 3)
+COMPRESSION_KEYS = {
+    "mu", "Gamma", "e_rest", "strain_step", "relax_steps", "relax_damp", "check_every",
+    "check_strain", "checkpoint_every", "p_min", "p_max", "ke_tol", "f_tol", "max_refine",
+    "max_steps",
+}  # fmt: skip
+LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on")
+COMPRESS = re.compile(r"CHECKPOINT \d+ at step 0: stage compress")
+
+
+def gas_times(results: Path) -> pd.DataFrame:
+    """One row per packing with a log: sp, gas_s, lammps_s (LAMMPS loop seconds), gas_key."""
+    rows = []
+    for log in sorted(results.glob("logs/packing/*.log")):
+        summary = results / "packing" / log.stem / "summary.json"
+        text = log.read_text(errors="replace")
+        start = COMPRESS.search(text)
+        if start is None or not summary.is_file():
+            continue
+        deck = json.loads(summary.read_text())["params"]["deck"]
+        loops = [(m.start(), float(m.group(1))) for m in LOOP.finditer(text)]
+        rows.append(
+            dict(
+                sp=log.stem,
+                gas_s=sum(s for at, s in loops if at < start.start()),
+                lammps_s=sum(s for _, s in loops),
+                gas_key=json.dumps({k: v for k, v in deck.items() if k not in COMPRESSION_KEYS}),
+            )  # fmt: skip
+        )
+    return pd.DataFrame(rows)
+
+
+def gas_share_table(gas: pd.DataFrame) -> pd.DataFrame:
+    """Totals of ``gas_times`` rows, in hours: LAMMPS, gas, and gas made once per distinct gas."""
+    once = gas.groupby("gas_key").gas_s.median().sum()
+    return pd.DataFrame(
+        [
+            dict(
+                packings=len(gas),
+                distinct_gases=gas.gas_key.nunique(),
+                lammps_h=gas.lammps_s.sum() / 3600,
+                gas_h=gas.gas_s.sum() / 3600,
+                gas_share=gas.gas_s.sum() / gas.lammps_s.sum(),
+                gas_once_h=once / 3600,
+                saving_h=(gas.gas_s.sum() - once) / 3600,
+            )  # fmt: skip
+        ]
+    )
 
 
 def cost_tables(bench: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -86,6 +144,10 @@ def main() -> None:
     print(per.to_markdown(index=False, floatfmt=".3g"))
     print()
     print(tot.to_markdown(index=False, floatfmt=".3g"))
+    gas = pd.concat([gas_times(Path(p)) for p in sys.argv[1:]], ignore_index=True)
+    if not gas.empty:
+        print()
+        print(gas_share_table(gas).to_markdown(index=False, floatfmt=".3g"))
 
 
 if __name__ == "__main__":
