@@ -19,14 +19,14 @@ workflow reads it, and RESULTS_DIR is only read.
 """
 
 import copy
-import math
 import shutil
 import sys
 from pathlib import Path
 
 import yaml
+from snakemake.utils import update_config
 
-from analysis.campaign import state_points, validate_config
+from analysis.campaign import load_config_file, state_points, validate_config
 
 # per-packing outputs of the workflow's rules, relative to results_dir/<step>/<sp>/
 STEPS = {
@@ -39,24 +39,13 @@ STEPS = {
 COPY = [f"{top}{step}" for top in ("", "benchmarks/", "logs/") for step in ("packing", *STEPS)]
 
 
-def _merge(base: dict, over: dict) -> dict:
-    for key, value in over.items():
-        if isinstance(value, dict) and isinstance(base.get(key), dict):
-            _merge(base[key], value)
-        else:
-            base[key] = value
-    return base
-
-
-def _same_mu(a: float, b: float) -> bool:
-    return (math.isinf(a) and math.isinf(b)) or a == b
-
-
 def load_campaign(campaign_file: str) -> tuple[dict, dict]:
-    """(the campaign file as written, the config the workflow runs: it over config.yaml)."""
-    campaign = yaml.safe_load(Path(campaign_file).read_text())
-    base = yaml.safe_load(Path("config.yaml").read_text())
-    return campaign, validate_config(_merge(base, copy.deepcopy(campaign)))
+    """(the campaign file as written, the config the workflow runs: it over config.yaml,
+    merged as Snakemake merges a --configfile, with snakemake.utils.update_config)."""
+    campaign = load_config_file(campaign_file)
+    config = load_config_file("config.yaml")
+    update_config(config, copy.deepcopy(campaign))
+    return campaign, validate_config(config)
 
 
 def main(campaign_file: str, results_dir: str, out_dir: str) -> None:
@@ -72,11 +61,11 @@ def main(campaign_file: str, results_dir: str, out_dir: str) -> None:
     complete = [
         mu
         for mu in config["sweep"]["mu"]
-        if all(sp in finished for sp, v in product.items() if _same_mu(v["mu"], mu))
+        if all(sp in finished for sp, v in product.items() if v["mu"] == mu)
     ]
     if not complete:
         sys.exit(f"{results_dir}: no mu line of {campaign_file} is finished")
-    in_product = {sp for sp, v in product.items() if any(_same_mu(v["mu"], m) for m in complete)}
+    in_product = {sp for sp, v in product.items() if v["mu"] in complete}
     for sp in sorted(finished):
         for step in COPY:
             for path in [root / step / sp, *sorted(root.glob(f"{step}/{sp}.*"))]:

@@ -22,16 +22,11 @@ from finished_lines import STEPS, load_campaign
 
 from analysis.campaign import state_points
 
-
-def _is(mu: float, value: float) -> bool:
-    return (math.isinf(mu) and math.isinf(value)) or mu == value
-
-
 GROUPS = [
-    lambda v: _is(v["mu"], math.inf) and v["seed"] == 1,
+    lambda v: v["mu"] == math.inf and v["seed"] == 1,
     lambda v: v["mu"] == 0 and v["phi_i"] == 0.4 and v["seed"] == 1,
     lambda v: v["mu"] == 0.3 and v["seed"] == 1,
-    lambda v: (v["mu"] == 0.1 and v["seed"] == 1) or _is(v["mu"], math.inf),
+    lambda v: (v["mu"] == 0.1 and v["seed"] == 1) or v["mu"] == math.inf,
     lambda v: True,
 ]
 
