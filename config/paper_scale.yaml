@@ -27,7 +27,7 @@ protocol:
   # (docs/protocol_study.md, "Timestep"); 1.5 t0 loses atoms.
   timestep: 1.0
   # ... but at the fastest rate 1.0 t0 lost atoms at mu = inf, phi_i = 0.4 (the first
-  # campaign, docs/paper_scale/README.md), which jams at 0.5 t0.
+  # campaign, docs/paper_scale/v2/README.md), which jams at 0.5 t0.
   timestep_by_Gamma: [{Gamma: 1.0e-4, timestep: 0.5}]
 lammps:
   runtime_minutes: 600

@@ -5,8 +5,7 @@
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
 # docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
-# (force_balance.py), history.md (history.py), n_stability.md and n_stability_5e4.md
-# (n_stability.py),
+# (force_balance.py), history.md (history.py), n_stability.md (n_stability.py),
 # sigma2_form.md (sigma2_form.py) and cost.md (benchmarks/campaign_cost.py). Run from the
 # repository root.
 set -euo pipefail
@@ -27,12 +26,12 @@ render() { local name=$1; shift; python3 "$@" > "$out/$name.md.tmp" && mv "$out/
 render physics "$here/physics.py" "$results"
 render crystallinity "$here/crystallinity.py" "$results"
 render force_balance "$here/force_balance.py" "$results"
-# history.md adds the further seeds of history_seeds/ (its README: how they were made)
-render history "$here/history.py" "$results" "$here/history_seeds"
+# history.md over the campaign alone: the further seeds of history_seeds/ and the
+# N = 5 x 10^4 line of n5e4/line/ were made beside version 2, whose dense fluid (phi_i > 0.45,
+# 10 + 10 d/v) is not this campaign's (v2/history.md and v2/n_stability_5e4.md use them)
+render history "$here/history.py" "$results"
 # n_stability.md against the N = 3000 rerun of n3000/ (its README: how it was made)
 render n_stability "$here/n_stability.py" "$results" "$here/n3000"
-# n_stability_5e4.md: the mu = 0.3 line at N = 5 x 10^4 of n5e4/line/ against this campaign
-render n_stability_5e4 "$here/n_stability.py" "$here/n5e4/line" "$results"
 render sigma2_form "$here/sigma2_form.py" "$results"
 render cost benchmarks/campaign_cost.py "$results"
 echo "collected $results into $out"

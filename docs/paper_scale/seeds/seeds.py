@@ -4,7 +4,8 @@
 
 RESULTS_DIR: the campaign with seeds 2 and 3 added at Gamma = 1e-4 and 1e-6 (`sweep.yaml`
 here; its tables/packings.csv and rlp.csv). REFERENCE_DIR: a folder with the one-seed
-campaign's tables/rlp.csv (docs/paper_scale/v2, the 55-packing campaign these seeds extend). A study beside the workflow, not a step.
+campaign's tables/rlp.csv (docs/paper_scale/v2, the 55-packing campaign these seeds
+extend). A study beside the workflow, not a step.
 
 1. **Per state point**: phi and Z as seed mean +- seed sd, the three plateaus with their
    jackknife errors, and their combination: the weighted mean of ln plateau (weights
