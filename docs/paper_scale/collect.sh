@@ -3,7 +3,7 @@
 #   docs/paper_scale/collect.sh RESULTS_DIR [OUT_DIR]
 # (OUT_DIR, default docs/paper_scale, for a record kept beside it, e.g. docs/paper_scale/v3/)
 # Copies every table of RESULTS_DIR/tables with its provenance (no dumps) to
-# docs/paper_scale/tables/ (fluctuations.csv gzipped), the figures fig1, phase_diagram and rlp, and writes
+# docs/paper_scale/tables/ (fluctuations.csv xz-compressed), the figures fig1, phase_diagram and rlp, and writes
 # physics.md (physics.py), crystallinity.md (crystallinity.py), force_balance.md
 # (force_balance.py), history.md (history.py), n_stability.md (n_stability.py),
 # sigma2_form.md (sigma2_form.py) and cost.md (benchmarks/campaign_cost.py). Run from the
@@ -15,9 +15,10 @@ here=docs/paper_scale
 test -f "$results/tables/paper_comparison.csv" || { echo "$results: campaign not finished (no tables/paper_comparison.csv)" >&2; exit 1; }
 mkdir -p "$out/tables"
 cp "$results"/tables/*.csv "$results"/tables/*.json "$out/tables/"
-# var(W_n) per packing and n is the one large table (~7 MB at 54 packings of 10^4 grains):
-# committed gzipped (pandas reads fluctuations.csv.gz as it is)
-gzip -9nf "$out/tables/fluctuations.csv"
+# var(W_n) per packing and n is the one large table (8.7 MB at 70 packings of 10^4 grains):
+# committed xz-compressed, 1.6 MB where gzip -9 gives 2.3 (pandas reads fluctuations.csv.xz
+# as it is)
+xz -9e -f "$out/tables/fluctuations.csv"
 for fig in phase_diagram rlp; do cp "$results/figures/$fig.png" "$out/$fig.png"; done
 # fig1 is the README's figure: resized as docs/fig1.png is (docs/README.md)
 python3 -c "from PIL import Image; Image.open('$results/figures/fig1.png').convert('RGB').resize((1500, 900)).quantize(128).save('$out/fig1.png', optimize=True)"
