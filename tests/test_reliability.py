@@ -472,6 +472,27 @@ def test_snakemake_runs_the_defaults_for_an_empty_config_yaml(tmp_path):
     assert int(line.split()[-1]) == n
 
 
+@pytest.mark.parametrize(
+    ("args", "needles"),
+    [
+        (["--configfile", "missing.yaml"], ["No such file or directory", "missing.yaml"]),
+        (["--config", "lammps.executable=foo"], ["Invalid config definition", "identifier"]),
+    ],
+    ids=["missing-configfile", "dotted-config-key"],
+)
+def test_snakemake_refuses_its_own_command_line_errors_naming_them(tmp_path, args, needles):
+    """Snakemake parses these before the workflow's code runs (docs/reliability.md, "Not
+    guaranteed"): its traceback stays, but its last line names the file or the entry, and
+    nothing is written."""
+    (tmp_path / "config.yaml").write_text(f"results_dir: {tmp_path / 'res'}\n")
+    proc = _dry_run(tmp_path, *args)
+    assert proc.returncode != 0
+    # Snakemake prints the traceback on stdout, its profile notice on stderr
+    last = [ln for ln in proc.stdout.splitlines() if ln.strip()][-1]
+    assert all(n in last for n in needles), proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert not (tmp_path / "res").exists()
+
+
 def test_read_only_results_dir_is_refused(tmp_path):
     ro = tmp_path / "ro"
     ro.mkdir()
@@ -929,11 +950,11 @@ def test_lammps_killed_by_a_signal_is_reported_as_killed_by_that_signal(tmp_path
 WF_SP = "mu1_Gamma0.0001_phii0.4_N150_seed3"
 
 
-def _smk(folder: Path, *args) -> str:
+def _smk(folder: Path, *args, target: str = "results/tables/packings.csv") -> str:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--cores", "1", "--snakefile", str(ROOT / "Snakefile"),
-         "--directory", str(folder), *args, "results/tables/packings.csv"],
+         "--directory", str(folder), *args, target],
         capture_output=True, text=True, env=env,
     )  # fmt: skip
     out = proc.stdout + proc.stderr
@@ -965,8 +986,13 @@ def campaign(tmp_path_factory):
     cfg["protocol"] = {"checkpoint_every": 2000}
     (folder / "config.yaml").write_text(yaml.safe_dump(cfg))
     _smk(folder)
+    _smk(folder, target=FLUCTUATION_TABLE)
     assert planned(_smk(folder, "-n")) == {}
     return folder
+
+
+#: A table rule's output over the per-packing files of every state point.
+FLUCTUATION_TABLE = "results/tables/fluctuations.csv"
 
 
 def _copy(campaign: Path, tmp_path: Path) -> Path:
@@ -1016,6 +1042,22 @@ def test_a_damaged_output_is_remade_with_only_what_depends_on_it(
     assert planned(out) == jobs, out[-3000:]
     if damage == "cut":
         assert path.with_name(path.name + ".corrupt").is_file() and not path.exists()
+
+
+@pytest.mark.parametrize("damage", ["delete", "cut"])
+def test_a_damaged_file_only_a_table_rule_reads_is_remade_with_the_table(
+    campaign, tmp_path, damage
+):
+    """fluctuations/{sp}/clusters.csv is read only by rule fluctuation_tables: its damage
+    remakes it (rule fluctuations) and the table, nothing else."""
+    folder = _copy(campaign, tmp_path)
+    assert planned(_smk(folder, "-n", target=FLUCTUATION_TABLE)) == {}
+    file = f"fluctuations/{WF_SP}/clusters.csv"
+    path = folder / "results" / file
+    _cut_keeping_date(path) if damage == "cut" else path.unlink()
+    out = _smk(folder, "-n", target=FLUCTUATION_TABLE)
+    assert f"checksum check: results/{file}:" in out
+    assert planned(out) == {"fluctuations": 1, "fluctuation_tables": 1}, out[-3000:]
 
 
 def test_a_deleted_characterisation_is_remade_whole_and_then_nothing_is_left(campaign, tmp_path):

@@ -67,9 +67,14 @@ def packing_files(sp):
 
 
 def with_checksums(files):
-    """``files`` ({name: path}) and, as ``<name>_stamp``, each one's checksum sidecar
-    (``verified``); ``analysis.steps.step_inputs`` drops the stamps."""
-    return files | {f"{k}_stamp": verified(v) for k, v in files.items()}
+    """``files`` ({name: path or list of paths}) and, as ``<name>_stamp``, the checksum
+    sidecar of each (``verified``); ``analysis.steps.step_inputs`` drops the stamps. A
+    deleted or corrupt input is remade and its reader reruns, also when the reader is a
+    table over the per-packing files of all state points."""
+    return files | {
+        f"{k}_stamp": verified(v) if isinstance(v, str) else [verified(p) for p in v]
+        for k, v in files.items()
+    }
 
 
 def packing_inputs(wildcards):

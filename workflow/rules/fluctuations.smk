@@ -27,8 +27,16 @@ rule fluctuations:
 
 rule fluctuation_tables:
     input:
-        clusters=expand(f"{RESULTS}/fluctuations/{{sp}}/clusters.csv", sp=STATE_POINTS),
-        records=expand(f"{RESULTS}/fluctuations/{{sp}}/density.json", sp=STATE_POINTS),
+        **with_checksums(
+            {
+                "clusters": expand(
+                    f"{RESULTS}/fluctuations/{{sp}}/clusters.csv", sp=STATE_POINTS
+                ),
+                "records": expand(
+                    f"{RESULTS}/fluctuations/{{sp}}/density.json", sp=STATE_POINTS
+                ),
+            }
+        ),
         state_points_stamp=STATE_POINTS_STAMP,
     output:
         fluctuations=report(
@@ -78,8 +86,12 @@ rule fig1b:
 
 rule kgamma:
     input:
-        dumps=expand(f"{RESULTS}/packing/{{sp}}/final.dump", sp=STATE_POINTS),
-        summaries=[packing_files(sp)["summary"] for sp in STATE_POINTS],
+        **with_checksums(
+            {
+                "dumps": [packing_files(sp)["dump"] for sp in STATE_POINTS],
+                "summaries": [packing_files(sp)["summary"] for sp in STATE_POINTS],
+            }
+        ),
         state_points_stamp=STATE_POINTS_STAMP,
     output:
         table=report(

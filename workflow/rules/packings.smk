@@ -164,14 +164,17 @@ rule jamming_point:
 rule packings_table:
     """results/tables/packings.csv: one row per packing."""
     input:
-        records=expand(
-            f"{RESULTS}/characterise/{{sp}}/characterise.json", sp=STATE_POINTS
-        ),
-        homogeneity=expand(
-            f"{RESULTS}/homogeneity/{{sp}}/homogeneity.json", sp=STATE_POINTS
-        ),
-        jamming_point=expand(
-            f"{RESULTS}/jamming_point/{{sp}}/jamming_point.json", sp=list(SWEEP)
+        **with_checksums(
+            {
+                "records": [packing_files(sp)["summary"] for sp in STATE_POINTS],
+                "homogeneity": expand(
+                    f"{RESULTS}/homogeneity/{{sp}}/homogeneity.json", sp=STATE_POINTS
+                ),
+                "jamming_point": expand(
+                    f"{RESULTS}/jamming_point/{{sp}}/jamming_point.json",
+                    sp=list(SWEEP),
+                ),
+            }
         ),
         state_points_stamp=STATE_POINTS_STAMP,
     output:

@@ -30,8 +30,14 @@ rule shannon:
 
 rule shannon_tables:
     input:
-        H=expand(f"{RESULTS}/shannon/{{sp}}/H.csv", sp=STATE_POINTS),
-        entropy=expand(f"{RESULTS}/shannon/{{sp}}/entropy.csv", sp=STATE_POINTS),
+        **with_checksums(
+            {
+                "H": expand(f"{RESULTS}/shannon/{{sp}}/H.csv", sp=STATE_POINTS),
+                "entropy": expand(
+                    f"{RESULTS}/shannon/{{sp}}/entropy.csv", sp=STATE_POINTS
+                ),
+            }
+        ),
         state_points_stamp=STATE_POINTS_STAMP,
     output:
         shannon=report(
