@@ -27,6 +27,10 @@ Errors
   out (leave-one-out over the fitted rungs, at least 3 rungs kept).
 - ``phi_J_free``, ``phi_exponent_free``: phi_J with the exponent free (3 parameters);
   ``phi_J_free - phi_J`` is a systematic of the fixed exponent, reported beside it.
+
+Too few rungs for a fit (the packing unjams within one or two rungs of its own pressure):
+phi_J is bracketed instead (``jamming_bracket``), between the lowest jammed rung and the
+rung that unjammed, as a bisection would bracket it; Z_J is then not defined (NaN).
 Units: phi, Z dimensionless; p* = p/G.
 """
 
@@ -37,7 +41,13 @@ import math
 import numpy as np
 from scipy import optimize
 
-__all__ = ["HERTZ_PHI_EXPONENT", "HERTZ_Z_EXPONENT", "power_law_limit", "jamming_point"]
+__all__ = [
+    "HERTZ_PHI_EXPONENT",
+    "HERTZ_Z_EXPONENT",
+    "power_law_limit",
+    "jamming_point",
+    "jamming_bracket",
+]
 
 #: phi - phi_J ~ p^(2/3) and Z - Z_J ~ p^(1/3): Hertz contacts, force ~ overlap^(3/2).
 HERTZ_PHI_EXPONENT = 2.0 / 3.0
@@ -143,3 +153,16 @@ def jamming_point(p, phi, Z: dict[str, np.ndarray] | None = None, *, min_rungs: 
         f"rungs, p* = {p.min():.2g}-{p.max():.2g}"
     )
     return out
+
+
+def jamming_bracket(phi_jammed: float, phi_unjammed: float) -> dict:
+    """phi_J bracketed by the ladder: it lies between the densest rung that unjammed,
+    ``phi_unjammed``, and the lowest jammed one, ``phi_jammed`` (the unloading lowers phi
+    monotonically). Returns ``phi_J`` (the midpoint) and ``phi_J_sys`` (the half-width, a
+    two-sided bound: nothing places phi_J within the bracket), NaN unless
+    phi_unjammed <= phi_jammed are both finite.
+    """
+    lo, hi = float(phi_unjammed), float(phi_jammed)
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        return {"phi_J": math.nan, "phi_J_sys": math.nan}
+    return {"phi_J": 0.5 * (lo + hi), "phi_J_sys": 0.5 * (hi - lo)}

@@ -184,3 +184,26 @@ def test_unjamming_above_the_extrapolation_widens_the_systematic():
     fit = fit_ladder(lad, min_rungs=3)
     assert fit["phi_J"] == pytest.approx(0.58, abs=1e-10) and fit["phi_unjammed"] == 0.5802
     assert fit["phi_J_sys"] == pytest.approx(2e-4, rel=1e-6) and "unjammed" in fit["method"]
+
+
+def test_too_few_rungs_bracket_phi_J_between_the_last_jammed_and_the_unjammed_rung():
+    """Two settled unloading rungs (a packing that unjams within two rungs of its own
+    pressure, as mu = 0.3 at Gamma = 1e-5 from a dilute gas did): no fit, but phi_J lies
+    between the lowest jammed rung and the rung that unjammed, and Z_J is undefined."""
+    from analysis.jamming_point import jamming_bracket
+    from analysis.steps.jamming_point import fit_ladder
+
+    assert jamming_bracket(0.5745, 0.5743) == pytest.approx({"phi_J": 0.5744, "phi_J_sys": 1e-4})
+    assert np.isnan(jamming_bracket(0.5743, 0.5745)["phi_J"])  # unjammed above jammed
+    assert np.isnan(jamming_bracket(0.5745, np.nan)["phi_J"])  # never unjammed
+    lad = pd.DataFrame({"branch": ["load", "unload", "unload", "unload"],
+                        "pstar": [8e-6, 3.9e-6, 1.9e-6, 2e-10],
+                        "phi": [0.57504, 0.57466, 0.57447, 0.57437],
+                        "settled": True, "Z": [4.85, 4.75, 4.66, 2.65],
+                        "Z_rattler2": [4.85, 4.75, 4.66, 2.65],
+                        "Z_rattler4": np.nan})  # fmt: skip
+    lad["jammed"] = lad["pstar"] >= 1e-9
+    fit = fit_ladder(lad, min_rungs=3)
+    assert fit["phi_J"] == pytest.approx((0.57447 + 0.57437) / 2, abs=1e-12)
+    assert fit["phi_J_sys"] == pytest.approx(5e-5, rel=1e-6) and "bracketed" in fit["method"]
+    assert np.isnan(fit["Z_J"]) and np.isnan(fit["phi_J_err"])

@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.io import atomic_write_csv, atomic_write_json, read_json, read_lammps_dump, versions
+from analysis.jamming_point import jamming_bracket
 from analysis.jamming_point import jamming_point as fit_jamming_point
 from analysis.packing import coordination, coordination_rules, force_carrying
 
@@ -108,6 +109,16 @@ def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
     )
     unj = ladder[~ladder["jammed"]]
     fit["phi_unjammed"] = float(unj["phi"].iloc[0]) if len(unj) else math.nan
+    if not math.isfinite(fit["phi_J"]) and len(sel):
+        # too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined
+        bracket = jamming_bracket(float(sel["phi"].min()), fit["phi_unjammed"])
+        if math.isfinite(bracket["phi_J"]):
+            fit.update(bracket)
+            fit["method"] += (
+                f"; phi_J bracketed between the lowest jammed rung "
+                f"({sel['phi'].min():.6f}) and the unjammed one ({fit['phi_unjammed']:.6f})"
+            )
+            return fit
     # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation
     # that does (the approach to p = 0 of a frictional packing is not Hertzian all the way)
     # has the gap added to its systematic, and the method says so.
