@@ -270,6 +270,24 @@ def test_cost_page_totals_the_benchmark_files(results, tmp_path):
     assert tot.cpu_total_h.iloc[0] == pytest.approx(10000 / 3600)
 
 
+def test_analysis_share_is_the_analysis_cpu_over_the_packing_cpu(tmp_path):
+    head = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    for rule, cpus in {"packing": (1000.0, 2000.0), "fluctuations": (30.0, 40.0),
+                       "shannon": (70.0, 260.0)}.items():  # fmt: skip
+        folder = tmp_path / "benchmarks" / rule
+        folder.mkdir(parents=True)
+        for seed, cpu in enumerate(cpus, start=1):
+            sp = SP.replace("seed7", f"seed{seed}")
+            (folder / f"{sp}.tsv").write_text(
+                head + f"{cpu}\t0:00:00\t1\t1\t1\t1\t0\t0\t90\t{cpu}\n"
+            )
+    share = cost.analysis_share(cost.read_benchmarks(tmp_path))
+    assert share.packings.tolist() == [2]
+    assert share.analysis_share_median.iloc[0] == pytest.approx((0.1 + 0.15) / 2)
+    assert share.analysis_share_max.iloc[0] == pytest.approx(0.15)
+    assert "analysis_share_median" in cost.render([tmp_path])
+
+
 def test_protocol_rows_of_the_tiny_packing(results, tmp_path):
     table, rows = tmp_path / "rows.csv", tmp_path / "rows.md"
     protocol_study.study_protocol_study({"tiny": str(results)}, None, table, rows)

@@ -7,7 +7,9 @@ them (packing, fluctuations, shannon) and the state point of each from its id
 
 1. per rule, N and Gamma: packings, median / min / max wall time, total wall and CPU time;
 2. per rule: the totals;
-3. the share of the gas in the packings' LAMMPS time, from ``<results>/logs/packing/<sp>.log``
+3. the analysis against the simulation of each packing (``analysis_share``): the CPU time
+   of its analysis rules (``ANALYSIS_RULES``) over that of its packing rule, per N and Gamma;
+4. the share of the gas in the packings' LAMMPS time, from ``<results>/logs/packing/<sp>.log``
    (the loop times before the first checkpoint of stage compress, against all loop times),
    and what it would be if each distinct gas were made once. Two packings share a gas when
    their deck parameters agree except those that act only from the compression on
@@ -136,6 +138,33 @@ def cost_tables(bench: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     return per, tot
 
 
+#: The per-packing analysis rules that have benchmark files (characterise and homogeneity,
+#: seconds each, have none); the simulation is rule packing (its gas, shared, apart).
+ANALYSIS_RULES = ("fluctuations", "shannon")
+
+
+def analysis_share(bench: pd.DataFrame) -> pd.DataFrame:
+    """Per N and Gamma: packings with a packing and every analysis benchmark, and the
+    median and largest ratio of their analysis CPU time to their packing CPU time."""
+    cpu = bench.pivot_table(index=["sp", "N", "Gamma"], columns="rule", values="cpu_s")
+    need = ["packing", *ANALYSIS_RULES]
+    if not set(need) <= set(cpu.columns):
+        return pd.DataFrame()
+    cpu = cpu.dropna(subset=need)
+    ratio = cpu[list(ANALYSIS_RULES)].sum(axis=1) / cpu["packing"]
+    return (
+        ratio.rename("ratio")
+        .reset_index()
+        .groupby(["N", "Gamma"])
+        .agg(
+            packings=("ratio", "size"),
+            analysis_share_median=("ratio", "median"),
+            analysis_share_max=("ratio", "max"),
+        )  # fmt: skip
+        .reset_index()
+    )
+
+
 def render(results_dirs) -> str:
     """The cost tables (markdown) of the campaigns in ``results_dirs``."""
     dirs = [Path(p) for p in results_dirs]
@@ -145,6 +174,9 @@ def render(results_dirs) -> str:
     per, tot = cost_tables(bench)
     out = [per.to_markdown(index=False, floatfmt=".3g"), "", tot.to_markdown(index=False,
            floatfmt=".3g")]  # fmt: skip
+    share = analysis_share(bench)
+    if not share.empty:
+        out += ["", share.to_markdown(index=False, floatfmt=".3g")]
     gas = pd.concat([gas_times(p) for p in dirs], ignore_index=True)
     if not gas.empty:
         out += ["", gas_share_table(gas).to_markdown(index=False, floatfmt=".3g")]
