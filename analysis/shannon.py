@@ -44,7 +44,7 @@ multinomial sample as for random points, and m >> N adds information (the number
 connected n-sets is >> N). Bias: a connected set is drawn with the probability of the
 growth histories that build it, not uniformly among connected n-sets (a compact set has
 more histories than a chain of the same size); the sampler (``random_growth``) is exact for
-its measure (tests/test_shannon.py enumerates it on small graphs).
+its measure (tests/unit/test_shannon.py enumerates it on small graphs).
 
 ``deterministic`` (the former rule, kept as an option). A seed particle s grows s followed
 by the first n - 1 other particles sorted by (1) hop distance from s on the network, (2)
@@ -195,7 +195,7 @@ class _TrustedGraph(pynauty.Graph):
     set (~30 us for a 12-vertex graph, five times the nauty call itself). Cluster graphs are
     simple and valid by construction, so this subclass sets the four attributes that
     ``pynauty.certificate`` reads (number_of_vertices, directed, adjacency_dict,
-    vertex_coloring) directly. ``tests/test_shannon.py`` checks that it yields the same
+    vertex_coloring) directly. ``tests/unit/test_shannon.py`` checks that it yields the same
     certificates as the public constructor.
     """
 

@@ -1,4 +1,4 @@
-# A check of the cluster set-up in a few minutes (docs/cluster.md; tests/test_slurm.py runs
+# A check of the cluster set-up in a few minutes (docs/cluster.md; tests/workflow/test_slurm.py runs
 # it on a real SLURM cluster and compares it with a local run):
 #   snakemake --profile profiles/slurm --configfile config/cluster_check.yaml
 # Two packings of N = 200 (mu = 0 and infinity), every table and figure, in

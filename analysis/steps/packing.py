@@ -12,7 +12,7 @@ checkpoint_every steps of compression; stop-and-relax cycles until checkpoint_ev
 have passed), writes the next
 checkpoint (restart file + loop state, slot ``ckpt<K mod 2>``) and ends. An uninterrupted
 packing therefore passes through the same restart files as one killed at any point and
-resumed, and both give the same packing to the last bit (tests/test_reliability.py).
+resumed, and both give the same packing to the last bit (tests/workflow/test_reliability.py).
 
 - The work folder belongs to one process: ``<work>.lock`` is held (``flock``) for the whole
   step, and a second process on the same state point is refused with the owner's PID.

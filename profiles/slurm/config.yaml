@@ -1,5 +1,5 @@
 # SLURM profile (snakemake-executor-plugin-slurm, versions pinned in pyproject.toml;
-# docs/cluster.md, run by tests/test_slurm.py on a real cluster):
+# docs/cluster.md, run by tests/workflow/test_slurm.py on a real cluster):
 #   snakemake --profile profiles/slurm --configfile config/paper.yaml
 # The workflow profile profiles/default (rerun-incomplete, rerun-triggers) applies as well.
 # Cluster jobs are the packings (lammps.mpi_ranks tasks x lammps.omp_threads CPUs,

@@ -97,7 +97,7 @@ properties:
           at rest are removed at 0.62 and not at 0.63, N = 3000) and at most 0.6 for
           protocol.gas = rest (the gas of random points freed of overlaps by a soft
           repulsion is built at phi_i = 0.6 and fails at 0.62, measured at N = 150 and
-          1000, tests/test_reliability.py).
+          1000, tests/workflow/test_reliability.py).
       seeds: &sweep_seeds
         type: array
         minItems: 1

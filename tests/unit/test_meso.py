@@ -298,7 +298,7 @@ def test_schema_bounds_meso_section(section, ok):
     import jsonschema
     import yaml
 
-    schema_path = Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+    schema_path = Path(__file__).parents[2] / "workflow" / "schemas" / "config.schema.yaml"
     meso_schema = yaml.safe_load(schema_path.read_text())["properties"]["meso"]
     errors = list(jsonschema.Draft202012Validator(meso_schema).iter_errors(section))
     assert (not errors) == ok

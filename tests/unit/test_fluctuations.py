@@ -31,7 +31,7 @@ def settings(**overrides) -> dict:
     return cfg["fluctuations"]
 
 
-TINY = Path(__file__).parent / "data" / "packing_tiny"
+TINY = Path(__file__).parents[1] / "data" / "packing_tiny"
 
 
 def cubic_graph(m: int):
@@ -120,7 +120,7 @@ def test_perfect_lattice_zero_fluctuation():
 
 @pytest.mark.parametrize("kind, gap_tol", [("sc", 1.6), ("bcc", 1.2), ("fcc", 0.8)])
 def test_crystal_packing_zero_fluctuation(kind, gap_tol):
-    from tests.test_voronoi import lattice
+    from tests.unit.test_voronoi import lattice
 
     p = lattice(kind, 4)  # radii 0.2 a: gap_tol reaches the nearest neighbours only
     table, fit = packing_fluctuations(p, {**settings(n_lo=2), "gap_tol": gap_tol})
@@ -341,7 +341,7 @@ def test_bad_inputs():
 
 
 def jittered_fcc(m=5, jitter=0.03, seed=0):
-    from tests.test_voronoi import lattice
+    from tests.unit.test_voronoi import lattice
 
     p = lattice("fcc", m)
     rng = np.random.default_rng(seed)

@@ -20,7 +20,7 @@ from analysis.campaign import (
 )
 from analysis.io import STAMP_EPOCH
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture

@@ -13,7 +13,7 @@ import yaml
 from analysis.io import read_json
 from tests.processes import default_sigint
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 pytestmark = pytest.mark.workflow

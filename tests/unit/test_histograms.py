@@ -104,7 +104,7 @@ def test_proportionality_fit_recovers_a_known_slope():
 
 
 # --------------------------------------------------------------------------- the step
-TINY = __import__("pathlib").Path(__file__).parent / "data" / "packing_tiny"
+TINY = __import__("pathlib").Path(__file__).parents[1] / "data" / "packing_tiny"
 
 
 @pytest.mark.skipif(not (TINY / "final.dump").exists(), reason="tests/data/packing_tiny missing")

@@ -28,7 +28,7 @@ from analysis.campaign import (
 )
 from analysis.steps.packing import deck_index_defaults
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "lammps_inputs" / "jam.in"
 
 

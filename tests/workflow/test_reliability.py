@@ -43,7 +43,7 @@ from analysis.campaign import (
 from analysis.steps.packing import PackingFailed, gas, packing
 from tests.processes import default_sigint
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.workflow
 

@@ -35,7 +35,7 @@ from analysis.steps.packing import (
     read_progress,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "tests" / "data" / "packing_tiny"
 
 

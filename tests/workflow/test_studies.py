@@ -39,7 +39,7 @@ from analysis.studies import (
     status,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CAMPAIGNS = ROOT / "campaigns"
 PAGES = ROOT / "docs" / "paper_scale"
 TINY = ROOT / "tests" / "data" / "packing_tiny"

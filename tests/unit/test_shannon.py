@@ -709,7 +709,7 @@ def test_shannon_step_on_the_tiny_real_packing(tmp_path):
 
     from analysis.steps.shannon import shannon
 
-    folder = Path(__file__).parent / "data" / "packing_tiny"
+    folder = Path(__file__).parents[1] / "data" / "packing_tiny"
     cfg = shannon_config(n_max=10, m=40_000, m_systematics=20_000, s_window=[6, 8],
                          limit_n_min=5)  # fmt: skip
     shannon(**packing_paths(folder), H=tmp_path / "H.csv", entropy=tmp_path / "e.csv", config=cfg)

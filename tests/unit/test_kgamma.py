@@ -13,7 +13,7 @@ from analysis import kgamma as kg
 from analysis.campaign import validate_config
 from analysis.steps.kgamma import kgamma, kgamma_figure
 
-TINY = Path(__file__).parent / "data" / "packing_tiny"
+TINY = Path(__file__).parents[1] / "data" / "packing_tiny"
 
 
 def draw(k, v_min, v_mean, size, seed):

@@ -1,8 +1,9 @@
 """Campaigns on a real SLURM cluster through profiles/slurm (docs/cluster.md).
 
-Run with ``python3 -m pytest -m slurm tests/test_slurm.py`` on a cluster: ``.ci/slurm.sh up``
-brings up a one-node one on this machine, and .ci/run does so in CI. Skipped where ``sinfo``
-fails; excluded from a plain ``pytest`` run (pyproject.toml), since they submit jobs.
+Run with ``python3 -m pytest -m slurm tests/workflow/test_slurm.py`` on a cluster:
+``.ci/slurm.sh up`` brings up a one-node one on this machine, and .ci/run does so in CI.
+Skipped where ``sinfo`` fails; excluded from a plain ``pytest`` run (pyproject.toml), since
+they submit jobs.
 
 Each campaign runs in its own copy of the checkout with the command of docs/cluster.md,
 ``snakemake --profile profiles/slurm --configfile ...``, under a timeout: a hang fails.
@@ -26,7 +27,7 @@ import pandas as pd
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 CHECK = "config/cluster_check.yaml"
 RESULTS = "results_cluster_check"

@@ -20,7 +20,7 @@ from analysis.packing import coordination_rules
 from analysis.steps.jamming_point import jamming_point as jamming_point_step
 from analysis.steps.packing import packing
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 # ---- analytic ------------------------------------------------------------------------

@@ -23,7 +23,7 @@ from analysis.steps.characterise import characterise, characterise_criteria
 from analysis.steps.homogeneity import homogeneity
 from analysis.steps.packing import packing, packings_table
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.workflow
 
