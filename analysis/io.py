@@ -47,8 +47,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.packing import Packing
-
-STATE_POINT_COLUMNS = ["mu", "Gamma", "phi_i", "N", "seed"]
+from analysis.tables import STATE_POINT_COLUMNS  # noqa: F401 (re-exported)
 
 
 class DumpFormatError(ValueError):

@@ -1,4 +1,4 @@
-"""Benchmark of the equation_of_state step core (no I/O): fits, grids and bootstrap.
+"""Benchmark of analysis.equation_of_state (no I/O): fits, grids and bootstrap.
 
 Paper-sized campaign: 5 Z(mu) lines x 20 packings, n_grid = 201, n_boot = 200 (defaults).
 Run: python benchmarks/eos.py
@@ -12,10 +12,10 @@ import numpy as np
 import pandas as pd
 
 from analysis.campaign import load_schema
-from analysis.steps.equation_of_state import STEP_KEYS, compute_equation_of_state
+from analysis.equation_of_state import EOSSettings, EquationOfState
 
 PROPS = load_schema()["properties"]["equation_of_state"]["properties"]
-CFG = {k: PROPS[k]["default"] for k in STEP_KEYS}
+SETTINGS = EOSSettings.from_config({k: prop["default"] for k, prop in PROPS.items()})
 S_RCP = {"value": 1.1, "stat_err": 0.0, "sys_err": float("nan"), "source": "value"}
 
 
@@ -35,8 +35,8 @@ def table(n_lines=5, n_per_line=20, seed=0):
 if __name__ == "__main__":
     flu = table()
     for model in ("collapse", "per_line"):
-        compute_equation_of_state(flu, S_RCP, **{**CFG, "sigma2_model": model, "n_boot": 5})
+        EquationOfState(SETTINGS.replace(sigma2_model=model, n_boot=5)).compute(flu, S_RCP)
         t = time.perf_counter()
-        compute_equation_of_state(flu, S_RCP, **{**CFG, "sigma2_model": model, "n_boot": 200})
+        EquationOfState(SETTINGS.replace(sigma2_model=model, n_boot=200)).compute(flu, S_RCP)
         dt = time.perf_counter() - t
         print(f"{model:9s}: 5 lines x 20 packings, n_grid 201, n_boot 200: {dt:.2f} s")

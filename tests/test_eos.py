@@ -11,16 +11,14 @@ from scipy import integrate, stats
 
 from analysis import eos
 from analysis.campaign import load_schema
-from analysis.io import atomic_write_json
-from analysis.steps.equation_of_state import (
+from analysis.equation_of_state import (
     EOS_COLUMNS,
-    STEP_KEYS,
+    EOSSettings,
+    EquationOfState,
     alternative_forms,
-    compute_equation_of_state,
-    equation_of_state,
-    fig1c,
-    fig1d,
 )
+from analysis.io import atomic_write_json
+from analysis.steps.equation_of_state import equation_of_state, fig1c, fig1d
 
 PHI_RCP = 0.634
 
@@ -59,9 +57,9 @@ def synthetic_table(lines, sigma2_fn, n_per_line=8, rel_noise=0.0, seed=0):
 
 LINES = [(np.inf, 4.1, 0.55, 0.63), (1.0, 4.6, 0.57, 0.63), (0.1, 5.2, 0.60, 0.635)]
 
-#: The ``equation_of_state`` keys the step takes, at their schema defaults.
+#: The ``equation_of_state`` section at its schema defaults (every key, as the rule passes it).
 EOS_SCHEMA = load_schema()["properties"]["equation_of_state"]
-DEFAULTS = {k: EOS_SCHEMA["properties"][k]["default"] for k in STEP_KEYS}
+DEFAULTS = {k: prop["default"] for k, prop in EOS_SCHEMA["properties"].items()}
 
 
 def s_rcp_record(value=1.1, stat=0.0, sys=float("nan")):
@@ -70,9 +68,11 @@ def s_rcp_record(value=1.1, stat=0.0, sys=float("nan")):
 
 
 def run(flu, s_rcp=None, rlp=None, **kw):
-    """compute_equation_of_state at the schema defaults (phi_RCP = 0.634 unless overridden)."""
-    cfg = {**DEFAULTS, "phi_rcp_source": "value", **kw}
-    return compute_equation_of_state(flu, s_rcp or s_rcp_record(), rlp, **cfg)
+    """EquationOfState at the schema defaults (phi_RCP = 0.634 unless overridden): the table
+    as a DataFrame and the provenance."""
+    settings = EOSSettings.from_config({**DEFAULTS, "phi_rcp_source": "value", **kw})
+    result = EquationOfState(settings).compute(flu, s_rcp or s_rcp_record(), rlp)
+    return pd.DataFrame(result.table), result.provenance
 
 
 # --------------------------------------------------------------------------- core integrals
@@ -515,7 +515,9 @@ def test_schema_bounds_equation_of_state_section(section, ok):
 def test_missing_column_names_the_file():
     flu = synthetic_table(LINES, exp_sigma2()).drop(columns="sigma2_err")
     with pytest.raises(ValueError, match="flu.csv: missing columns"):
-        compute_equation_of_state(flu, s_rcp_record(), names=("flu.csv", "r.csv"), **DEFAULTS)
+        EquationOfState(EOSSettings.from_config(DEFAULTS)).compute(
+            flu, s_rcp_record(), names=("flu.csv", "r.csv")
+        )
 
 
 # --------------------------------------------------------------------------- files, figures
@@ -525,7 +527,7 @@ def write_s_rcp(path, value=1.1):
 
 
 def step_kwargs(tmp_path, **kw):
-    return {**DEFAULTS, "phi_rcp_source": "value", **kw}
+    return {"settings": {**DEFAULTS, "phi_rcp_source": "value", **kw}}
 
 
 def test_step_files_and_figures(tmp_path):
@@ -680,3 +682,30 @@ def test_gas_systematic_is_the_spread_of_each_gas_eos():
     # one gas: nothing to compare
     table, prov = run(synthetic_table(LINES, exp_sigma2()), n_boot=0)
     assert table["X_gas"].isna().all() and "one gas" in prov["sigma2_gas"]["note"]
+
+
+# --------------------------------------------------------------------------- settings
+def test_settings_take_the_section_whole_and_name_a_missing_key():
+    """The rule passes the section whole: the keys of rules s_rcp and rlp are ignored; the
+    provenance records the equation of state's own keys; a missing or bad key is named."""
+    settings = EOSSettings.from_config(DEFAULTS)
+    assert set(settings.as_dict()) < set(DEFAULTS) and "s_rcp_source" not in settings.as_dict()
+    assert settings.as_dict() == {k: DEFAULTS[k] for k in settings.as_dict()}
+    assert EOSSettings.from_config(settings) is settings
+    with pytest.raises(KeyError, match=r"missing config keys \['degree'\]"):
+        EOSSettings.from_config({k: v for k, v in DEFAULTS.items() if k != "degree"})
+    with pytest.raises(ValueError, match="equation_of_state.phi_rlp = 'median'"):
+        EOSSettings.from_config({**DEFAULTS, "phi_rlp": "median"})
+    _, prov = run(synthetic_table(LINES, exp_sigma2()), n_boot=0, degree=2)
+    assert prov["config"] == {**settings.as_dict(), "phi_rcp_source": "value", "n_boot": 0,
+                              "degree": 2}  # fmt: skip
+
+
+def test_dict_of_arrays_and_dataframe_give_the_same_table():
+    """The core takes columns (a mapping of arrays), not a DataFrame."""
+    flu = synthetic_table(LINES, exp_sigma2(), rel_noise=0.05)
+    settings = EOSSettings.from_config({**DEFAULTS, "n_boot": 10})
+    a = EquationOfState(settings).compute(flu, s_rcp_record())
+    b = EquationOfState(settings).compute({c: flu[c].to_numpy() for c in flu}, s_rcp_record())
+    assert list(a.table) == EOS_COLUMNS
+    pd.testing.assert_frame_equal(pd.DataFrame(a.table), pd.DataFrame(b.table))

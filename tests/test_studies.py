@@ -19,7 +19,6 @@ import yaml
 from analysis.campaign import validate_config
 from analysis.io import read_json, sha256_file
 from analysis.steps.characterise import characterise
-from analysis.steps.equation_of_state import compute_equation_of_state, fluctuation_density_used
 from analysis.steps.fluctuations import fluctuations
 from analysis.steps.homogeneity import homogeneity
 from analysis.steps.packing import packings_table
@@ -118,15 +117,10 @@ def test_record_copies_tables_compressed_and_writes_the_manifest(tmp_path):
 PAGE_RENDERS = {
     "physics": lambda: physics.render(tables("paper_scale"), "paper_scale"),
     "history": lambda: history.render(tables("paper_scale"), name="paper_scale"),
-    "sigma2_form": lambda: sigma2_form.render(
-        tables("paper_scale"), compute_equation_of_state, fluctuation_density_used, "paper_scale"
-    ),
+    "sigma2_form": lambda: sigma2_form.render(tables("paper_scale"), "paper_scale"),
     "n_stability": lambda: n_stability.render(
-        tables("paper_scale"),
-        tables("paper_scale_n3000"),
-        compute_equation_of_state,
-        ("paper_scale", "paper_scale_n3000"),
-    ),  # fmt: skip
+        tables("paper_scale"), tables("paper_scale_n3000"), ("paper_scale", "paper_scale_n3000")
+    ),
     "seeds": lambda: seeds.render(
         tables("paper_scale_seeds"), CAMPAIGNS / "paper_scale_seeds/reference/rlp.csv"
     ),
@@ -166,8 +160,8 @@ def test_missing_table_is_named(tmp_path):
         physics.render(tmp_path, "empty")
 
 
-def test_eos_systematics_default_treatment_is_the_campaign_eos(tmp_path):
-    from analysis.steps.equation_of_state import STEP_KEYS
+def test_eos_systematics_default_treatment_is_the_campaign_eos(tmp_path, monkeypatch):
+    import analysis.studies
     from analysis.steps.report import compare_with_paper
     from analysis.steps.rlp import rlp_table
     from analysis.steps.s_rcp import s_rcp_from_tables
@@ -175,13 +169,15 @@ def test_eos_systematics_default_treatment_is_the_campaign_eos(tmp_path):
 
     calls = []
 
+    frame = analysis.studies.equation_of_state_frame
+
     def eos(*args, **kwargs):
-        out = compute_equation_of_state(*args, **kwargs)
+        out = frame(*args, **kwargs)
         calls.append(out[0])
         return out
 
-    steps = SimpleNamespace(STEP_KEYS=STEP_KEYS, compute_equation_of_state=eos,
-                            compare_with_paper=compare_with_paper, rlp_table=rlp_table,
+    monkeypatch.setattr(eos_systematics, "equation_of_state_frame", eos)
+    steps = SimpleNamespace(compare_with_paper=compare_with_paper, rlp_table=rlp_table,
                             s_rcp_from_tables=s_rcp_from_tables)  # fmt: skip
     out, fig = tmp_path / "t.md", tmp_path / "f.png"
     eos_systematics.study_eos_systematics(tables("paper_scale"), steps, out, fig)

@@ -1,7 +1,7 @@
 """Figures 1c (phi against X) and 1d (s against phi) from the equation-of-state table, and
 the phi_RLP(Gamma -> 0) figure of the ``rlp`` step.
 
-The first two take an ``Axes`` and the table of ``analysis.steps.equation_of_state``
+The first two take an ``Axes`` and the table of ``analysis.equation_of_state``
 (columns ``mu, Z, phi, X, X_err, s, s_err`` and optionally ``X_sys``, ``s_sys``, ``X_form``,
 ``s_form``, ``extrapolated``) and return the ``Axes``. One curve per Z(mu) line with a +-1 sd band
 (statistical) and, where a systematic is given, a lighter band of statistical and systematic

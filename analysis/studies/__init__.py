@@ -5,9 +5,11 @@ Each module is one study and one rule of ``workflow/rules/studies.smk`` (rule
 outputs under ``results_dir``), and writes one markdown page (and a figure where it has one),
 whole or not at all. The studies read the numerical core (``analysis.eos``,
 ``analysis.packing``, ...) and the I/O helpers (``analysis.io``); they never import the step
-layer. Where a study needs what only a step computes today (the equation of state of
-``analysis.steps.equation_of_state``, phi_RLP of ``analysis.steps.rlp``, the comparison of
-``analysis.steps.report``), its rule script passes that function in as an argument.
+layer. The equation of state is ``analysis.equation_of_state`` (``equation_of_state_frame``
+runs it on a campaign's tables as rule equation_of_state does). Where a study needs what only
+a step computes today (phi_RLP of ``analysis.steps.rlp``, s(phi_RCP) of
+``analysis.steps.s_rcp``, the comparison of ``analysis.steps.report``), its rule script
+passes that function in as an argument.
 
 ``snakemake studies --configfile config/paper_scale.yaml --config results_dir=DIR``
 rebuilds docs/paper_scale from the finished campaign in DIR (docs/studies.md).
@@ -20,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from analysis.equation_of_state import EOSSettings, EquationOfState
 from analysis.io import atomic_output
 
 
@@ -32,6 +35,16 @@ def measured_line(eos: pd.DataFrame, mu: float) -> pd.DataFrame:
     """The rows of one Z(mu) line of equation_of_state.csv inside its packings' phi range
     with a finite X."""
     return eos[(eos.mu == mu) & ~eos.extrapolated.astype(bool) & np.isfinite(eos.X)]
+
+
+def equation_of_state_frame(fluctuation_density, s_rcp, rlp=None, /, **config):
+    """The equation of state of rule equation_of_state (``analysis.equation_of_state``) on a
+    campaign's tables: config holds the ``equation_of_state`` keys (the section, or the
+    ``config`` of a table's provenance). Returns (the table as a DataFrame, provenance)."""
+    result = EquationOfState(EOSSettings.from_config(config)).compute(
+        fluctuation_density, s_rcp, rlp
+    )
+    return pd.DataFrame(result.table), result.provenance
 
 
 def write_markdown(text: str, path) -> None:

@@ -8,10 +8,10 @@ Where the density table predates the columns sigma2_nmax / a window sigma2 for f
 fits, they are read off fluctuations.csv: var(W_n)/n at the largest n (~N/10) and at the
 window's lower end (n_min, or N/100 where the fit found no window).
 
-The equation of state, phi_RLP, s(phi_RCP) and the comparison with the paper are computed
-by the step layer today; the rule script passes those four functions in (``steps``: an
-object with ``compute_equation_of_state``, ``rlp_table``, ``s_rcp_from_tables``,
-``compare_with_paper`` and the tuple ``STEP_KEYS``).
+The equation of state is the core's (``analysis.equation_of_state``); phi_RLP, s(phi_RCP)
+and the comparison with the paper are computed by the step layer today, and the rule script
+passes those three functions in (``steps``: an object with ``rlp_table``,
+``s_rcp_from_tables`` and ``compare_with_paper``).
 """
 
 import numpy as np
@@ -21,7 +21,7 @@ from matplotlib.figure import Figure
 from analysis.campaign import load_schema
 from analysis.io import atomic_savefig
 from analysis.plots.eos import plot_compactivity, plot_entropy
-from analysis.studies import read_table, write_markdown
+from analysis.studies import equation_of_state_frame, read_table, write_markdown
 
 
 def _md(df: pd.DataFrame) -> str:
@@ -66,7 +66,7 @@ def study_eos_systematics(tables, steps, output, figure) -> None:
     per_n = read_table(tables, "fluctuations.csv")
     pk = read_table(tables, "packings.csv")
     props = load_schema()["properties"]["equation_of_state"]["properties"]
-    cfg = {k: props[k]["default"] for k in steps.STEP_KEYS}
+    cfg = {k: prop["default"] for k, prop in props.items()}
     shannon = read_table(tables, "shannon_entropy.csv")
     s_rcp = steps.s_rcp_from_tables(shannon, "shannon", 1.1, 0.0, "shannon_entropy.csv")
     out += [f"s_rcp: { ({k: s_rcp[k] for k in ('value', 'stat_err', 'sys_err')}) }", ""]
@@ -93,7 +93,7 @@ def study_eos_systematics(tables, steps, output, figure) -> None:
     }
     results = {}
     for name, (flu, rl, over) in variants.items():
-        results[name] = steps.compute_equation_of_state(flu, s_rcp, rl, **{**cfg, **over})[0]
+        results[name] = equation_of_state_frame(flu, s_rcp, rl, **{**cfg, **over})[0]
         out += [f"## {name}", "", _md(summary(results[name])), ""]
         meso = read_table(tables, "meso.csv")
         cmp_ = steps.compare_with_paper(pk, results[name], s_rcp, meso, rlp)

@@ -17,8 +17,7 @@ s_rcp.json and equation_of_state.csv's provenance. Per mu:
 4. the fluctuation density sigma2 (Fig. 1b) of every state point at both N, with its
    jackknife error, and the pull (large minus small over the errors combined);
 5. X(phi) and s(phi) (Eqs. 1 and 2) from the state points the two campaigns share, at
-   each N: the workflow's equation of state (``equation_of_state``, the function of rule
-   equation_of_state, passed in by the rule script) with the reference
+   each N: the workflow's equation of state (``analysis.equation_of_state``) with the reference
    campaign's equation_of_state config (its provenance) and its s(phi_RCP) at both N (the
    Shannon stage was not run at the small N, so s is compared up to that common constant),
    at three phi inside both lines' ranges;
@@ -30,7 +29,6 @@ The differences are shown next to the seed scatter, the scale a one-seed differe
 be compared with.
 """
 
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +36,13 @@ import pandas as pd
 
 from analysis.eos import s_rcp_estimate
 from analysis.io import read_json
-from analysis.studies import measured_line, mu_label, read_table, write_markdown
+from analysis.studies import (
+    equation_of_state_frame,
+    measured_line,
+    mu_label,
+    read_table,
+    write_markdown,
+)
 
 KEYS = ["mu", "Gamma", "phi_i", "seed"]
 
@@ -150,7 +154,7 @@ def sigma2_table(fd_l: pd.DataFrame, fd_s: pd.DataFrame, n_l: int, n_s: int) -> 
     return out
 
 
-def eos_table(fd_l, fd_s, record, cfg, n_l, n_s, phi_rcp, equation_of_state) -> list[str]:
+def eos_table(fd_l, fd_s, record, cfg, n_l, n_s, phi_rcp) -> list[str]:
     shared_l, shared_s = fd_l.merge(fd_s[KEYS], on=KEYS), fd_s.merge(fd_l[KEYS], on=KEYS)
     note = ""
     if cfg["phi_rcp_source"] == "mu0" and not (shared_l.mu == 0).any():
@@ -158,7 +162,8 @@ def eos_table(fd_l, fd_s, record, cfg, n_l, n_s, phi_rcp, equation_of_state) -> 
         cfg = {**cfg, "phi_rcp_source": "value", "phi_rcp": phi_rcp}
         note = (f" No mu = 0 state point is shared, so phi_RCP is the reference campaign's, "
                 f"{phi_rcp:.4f}, at both N (X does not depend on it).")  # fmt: skip
-    eos_l, eos_s = (equation_of_state(f, record, None, **cfg)[0] for f in (shared_l, shared_s))
+    eos_l, eos_s = (equation_of_state_frame(f, record, None, **cfg)[0]
+                    for f in (shared_l, shared_s))  # fmt: skip
     out = [
         f"## 5. X and s from the {len(shared_l)} shared state points at both N",
         "",
@@ -261,16 +266,9 @@ def shannon_table(sh_l: pd.DataFrame, sh_s: pd.DataFrame, n_l: int, n_s: int) ->
     return out
 
 
-EquationOfState = Callable[..., tuple[pd.DataFrame, dict]]
-
-
-def render(large, small, equation_of_state: EquationOfState, names=None) -> str:
-    """The N-stability page of two campaigns' tables folders ``large`` and ``small``.
-
-    equation_of_state: ``f(fluctuation_density, s_rcp, rlp, **config) -> (table, provenance)``,
-    the function of rule equation_of_state; names: the two campaigns' names (default: the
-    folders' parents).
-    """
+def render(large, small, names=None) -> str:
+    """The N-stability page of two campaigns' tables folders ``large`` and ``small``; names:
+    the two campaigns' names (default: the folders' parents)."""
     large_dir, small_dir = Path(large), Path(small)
     name_l, name_s = names or (large_dir.parent.name, small_dir.parent.name)
     (pk_l, rlp_l), (pk_s, rlp_s) = load(large_dir), load(small_dir)
@@ -291,15 +289,13 @@ def render(large, small, equation_of_state: EquationOfState, names=None) -> str:
         raise FileNotFoundError(f"neither {large_dir} nor {small_dir} has s_rcp.json")
     record = read_json(ref / "s_rcp.json")
     prov = read_json(ref / "equation_of_state.csv.provenance.json")
-    lines += eos_table(
-        fd_l, fd_s, record, prov["config"], n_l, n_s, prov["phi_rcp"]["value"], equation_of_state
-    )
+    lines += eos_table(fd_l, fd_s, record, prov["config"], n_l, n_s, prov["phi_rcp"]["value"])
     if all((d / "shannon_entropy.csv").is_file() for d in (large_dir, small_dir)):
         sh_l, sh_s = (read_table(d, "shannon_entropy.csv") for d in (large_dir, small_dir))
         lines += shannon_table(sh_l, sh_s, n_l, n_s)
     return "\n".join(lines)
 
 
-def study_n_stability(large, small, equation_of_state: EquationOfState, output, names=None):
+def study_n_stability(large, small, output, names=None):
     """Write the N-stability page of the tables folders ``large`` and ``small`` to ``output``."""
-    write_markdown(render(large, small, equation_of_state, names), output)
+    write_markdown(render(large, small, names), output)

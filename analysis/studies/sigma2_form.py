@@ -5,9 +5,9 @@ folder (fluctuation_density.csv, s_rcp.json, equation_of_state.csv and its prove
 1 and 2 integrate a smooth model of the fluctuation density, ln sigma2 = polynomial(phi):
 the config keys ``equation_of_state.sigma2_model`` (one curve for every Z line,
 ``collapse``, or one per line, ``per_line``) and ``equation_of_state.degree``. Both are
-choices, not measurements. This study reruns the workflow's equation of state (the function
-of rule equation_of_state, passed in by the rule script, with its
-``fluctuation_density_used``) on the campaign's own table with every model and degree 1-3
+choices, not measurements. This study reruns the workflow's equation of state
+(``analysis.equation_of_state``, with its ``fluctuation_density_used``) on the campaign's own
+table with every model and degree 1-3
 (all other keys as the campaign's provenance has them) and reports:
 
 1. the collapse test of Fig. 1b (``analysis.eos.collapse_test``) at each degree;
@@ -20,7 +20,6 @@ of rule equation_of_state, passed in by the rule script, with its
 Nothing here changes the campaign's tables.
 """
 
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -28,8 +27,15 @@ import pandas as pd
 from scipy import stats
 
 from analysis.eos import fit_sigma2_model
+from analysis.equation_of_state import fluctuation_density_used
 from analysis.io import read_json
-from analysis.studies import measured_line, mu_label, read_table, write_markdown
+from analysis.studies import (
+    equation_of_state_frame,
+    measured_line,
+    mu_label,
+    read_table,
+    write_markdown,
+)
 
 MODELS = ("collapse", "per_line")
 DEGREES = (1, 2, 3)
@@ -57,7 +63,7 @@ def collapse_rows(runs: dict) -> list[str]:
     return out + [""]
 
 
-def degree_rows(fd: pd.DataFrame, plateau_max: float, fluctuation_density_used) -> list[str]:
+def degree_rows(fd: pd.DataFrame, plateau_max: float) -> list[str]:
     """The nested chi2 step d -> d + 1 for the one-curve and the per-line fits."""
     df = fd[np.isfinite(fd["phi"].to_numpy(float))].reset_index(drop=True)
     used, used_err, *_ = fluctuation_density_used(df, plateau_max)
@@ -139,14 +145,8 @@ def eos_rows(runs: dict, base: tuple) -> list[str]:
     return out
 
 
-def render(tables, equation_of_state: Callable, fluctuation_density_used: Callable,
-           name: str | None = None) -> str:  # fmt: skip
-    """The sigma2-form page of a campaign's ``tables`` folder.
-
-    equation_of_state: ``f(fluctuation_density, s_rcp, rlp, **config) -> (table, provenance)``
-    (rule equation_of_state's function); fluctuation_density_used: ``f(table, plateau_max) ->
-    (sigma2, sigma2_err, ...)``, the density that enters Eq. (1).
-    """
+def render(tables, name: str | None = None) -> str:
+    """The sigma2-form page of a campaign's ``tables`` folder."""
     tables = Path(tables)
     name = name or tables.parent.name
     fd = read_table(tables, "fluctuation_density.csv")
@@ -157,7 +157,7 @@ def render(tables, equation_of_state: Callable, fluctuation_density_used: Callab
     for m in MODELS:
         for d in DEGREES:
             try:
-                runs[(m, d)] = equation_of_state(
+                runs[(m, d)] = equation_of_state_frame(
                     fd, record, None, **{**cfg, "sigma2_model": m, "degree": d}
                 )
             except ValueError as err:  # reported, not hidden: the workflow would stop too
@@ -174,11 +174,11 @@ def render(tables, equation_of_state: Callable, fluctuation_density_used: Callab
         lines += [f"- `{m}`, degree {d}: {msg}" for (m, d), msg in failed.items()]
         lines += [""]
     lines += collapse_rows(runs)
-    lines += degree_rows(fd, float(cfg["plateau_max"]), fluctuation_density_used)
+    lines += degree_rows(fd, float(cfg["plateau_max"]))
     lines += eos_rows(runs, base)
     return "\n".join(lines)
 
 
-def study_sigma2_form(tables, equation_of_state, fluctuation_density_used, output, name=None):
+def study_sigma2_form(tables, output, name=None):
     """Write the sigma2-form page of a campaign's ``tables`` folder to ``output``."""
-    write_markdown(render(tables, equation_of_state, fluctuation_density_used, name), output)
+    write_markdown(render(tables, name), output)

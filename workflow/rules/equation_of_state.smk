@@ -79,16 +79,7 @@ rule equation_of_state:
     conda:
         "../envs/jammed.yaml"
     params:
-        sigma2_model=EOS_CONFIG["sigma2_model"],
-        degree=EOS_CONFIG["degree"],
-        phi_rlp=EOS_CONFIG["phi_rlp"],
-        phi_rcp_source=EOS_CONFIG["phi_rcp_source"],
-        phi_rcp=EOS_CONFIG["phi_rcp"],
-        n_grid=EOS_CONFIG["n_grid"],
-        n_boot=EOS_CONFIG["n_boot"],
-        seed=EOS_CONFIG["seed"],
-        plateau_max=EOS_CONFIG["plateau_max"],
-        collapse_alpha=EOS_CONFIG["collapse_alpha"],
+        settings=EOS_CONFIG,
     script:
         "../scripts/equation_of_state.py"
 

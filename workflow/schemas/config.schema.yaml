@@ -966,7 +966,7 @@ properties:
           the mu = 0 packings (`mu0`, falling back to `phi_rcp` when there are none). The
           mu = 0 packings are the RCP state (one row, their sigma2 recorded as the test of
           X -> 0), not a line; a frictional line whose phi_RLP is not below phi_RCP takes
-          its densest packing as its own phi_RCP; see analysis/steps/equation_of_state.py.
+          its densest packing as its own phi_RCP; see analysis/equation_of_state.py.
       phi_rcp:
         type: number
         exclusiveMinimum: 0.3
