@@ -2,11 +2,12 @@
 # (about 5 minutes on a 2-core laptop, BENCHMARKS.md). Run it with
 #   python3 -m snakemake --cores 2
 #
-# This file holds only what a user usually edits. Every key (these and all others:
-# material, protocol, jamming, fluctuations, equation_of_state, shannon, meso, ...) is
-# described, bounded and defaulted in workflow/schemas/config.schema.yaml, the one home of
-# every default; add a section here, or in a campaign file passed with --configfile
-# (e.g. config/paper.yaml), to override a default.
+# This file holds only what a user changes: where the results go and the sweep. Every other
+# key (lammps launch, material, protocol, jamming, fluctuations, equation_of_state, shannon,
+# meso, external_packings, ...) is described, bounded and defaulted in
+# workflow/schemas/config.schema.yaml, the one home of every default; add a section here,
+# or in a campaign file passed with --configfile (e.g. config/paper.yaml), to override one.
+# Packings made elsewhere: external_packings (README "Bring your own packing").
 
 results_dir: results
 
@@ -16,17 +17,3 @@ sweep:
   Gamma: [1.0e-4, 1.0e-5]         # dimensionless: -t0 dlnV/dt, t0 = d sqrt(rho/G)
   phi_i: [0.4]                    # initial (gas) volume fraction
   seeds: [1]
-
-# How LAMMPS is launched (resources of each packing job).
-lammps:
-  executable: lmp
-  mpiexec: mpiexec
-  mpi_ranks: 1
-  omp_threads: 1
-  runtime_minutes: 60
-  mem_mb: 2000
-
-# Packings made elsewhere (csv | xyz | lammps-data | lammps-dump): each entry
-# {name, path, format, gap_tol, ...} becomes the state point ext_{name};
-# see README "Bring your own packing" and analysis/external.py.
-external_packings: []

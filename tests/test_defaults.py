@@ -2,7 +2,8 @@
 
 - The schema's defaults are the default campaign: an empty config validates to the same
   sweep as ``config.yaml``.
-- ``config.yaml`` only overrides what a user edits, and never contradicts the schema.
+- ``config.yaml`` holds only what a user changes (the sweep, results_dir), and the settings
+  objects the steps receive hold the schema's defaults.
 - The ``index`` defaults of ``lammps_inputs/jam.in`` (kept for standalone LAMMPS use) equal
   what the workflow passes for the schema's default state point.
 - No step module carries its own table of defaults.
@@ -48,9 +49,21 @@ def test_schema_defaults_are_the_default_campaign():
     assert len(state_points(from_schema)) == 10
 
 
-def test_config_yaml_repeats_no_physics_default():
-    """config.yaml holds the sweep, results_dir, the LAMMPS launch and external packings."""
-    assert set(_user_config()) <= {"results_dir", "sweep", "lammps", "external_packings"}
+def test_config_yaml_holds_only_what_a_user_changes():
+    """config.yaml holds the sweep and results_dir; every other default is the schema's."""
+    assert set(_user_config()) <= {"results_dir", "sweep"}
+
+
+def test_steps_receive_the_schema_defaults():
+    """The rules pass a config section whole; its settings object, built from the validated
+    empty config, holds the schema's defaults and nothing of its own."""
+    from analysis.equation_of_state import EOSSettings
+
+    schema = load_schema()["properties"]
+    for section, settings in {"equation_of_state": EOSSettings}.items():
+        built = settings.from_config(_default_config()[section]).as_dict()
+        defaults = {k: p["default"] for k, p in schema[section]["properties"].items()}
+        assert built == {k: defaults[k] for k in built}, section
 
 
 def _equal(deck_value: str, value) -> bool:
