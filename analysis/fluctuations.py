@@ -85,7 +85,8 @@ beside it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import logging
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 import scipy.sparse as sp
@@ -93,6 +94,8 @@ from scipy.sparse.csgraph import connected_components
 
 from analysis.graph import bfs_shells, csr_graph, prefix_table
 from analysis.packing import minimum_image
+
+log = logging.getLogger(__name__)
 
 __all__ = [
     "ClusterMoments",
@@ -749,3 +752,213 @@ def extensivity_against_reference(plateau, plateau_err, n_particles, z_max: floa
         "z_max": float(z_max),
         "ratio_max": float(ratio_max),
     }
+
+
+# --------------------------------------------------------------------------- one packing
+CLUSTER_RULE = (
+    "clusters grow on the largest connected component of the contact network; order from "
+    "a seed by (BFS hop level, tie-break, row index); the n-cluster is the first n "
+    "particles. Cross-check: the seed and its n - 1 nearest centres. Errors: delete-one-"
+    "block jackknife over b^3 spatial blocks of seeds"
+)
+
+
+@dataclass(frozen=True)
+class FluctuationSettings:
+    """The ``fluctuations`` config keys of one packing's fluctuations (the schema,
+    workflow/schemas/config.schema.yaml, describes, bounds and defaults each; ``color_by``
+    and ``max_curves`` belong to the figure). No defaults here: ``from_config``."""
+
+    n_max_fraction: float
+    n_seeds: int
+    euclid_seeds: int
+    seed: int
+    blocks_per_side: int
+    surrogates: int
+    n_lo: int
+    chi2_max: float
+    shift_z: float
+    tie_break: str
+    grid_points: int
+    gap_tol: float
+
+    @classmethod
+    def from_config(cls, section) -> FluctuationSettings:
+        """From the ``fluctuations`` config section, whole; a missing key is named."""
+        if isinstance(section, cls):
+            return section
+        names = [f.name for f in fields(cls)]
+        missing = [k for k in names if k not in section]
+        if missing:
+            raise KeyError(f"fluctuations: missing config keys {missing}")
+        return cls(**{k: section[k] for k in names})
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class FluctuationResult:
+    """``table``: {column: (n_max,) array}, one row per cluster size n = 1..n_max (W in
+    V_g): ``n``, ``mean_W``, ``mean_W_err``, ``var_W``, ``var_W_err``, ``n_clusters``,
+    ``mean_W_euclid``, ``var_W_euclid``, ``var_W_euclid_err``; ``record``: the fits and
+    diagnostics (``analysis.steps.fluctuations.DENSITY_COLUMNS``) and the settings used."""
+
+    table: dict
+    record: dict
+
+
+def _calibrated_fit(moments: list, truth: np.ndarray, n_particles: int, st) -> tuple:
+    """Surrogate-calibrated extensivity fit of the packing's moments ``moments[0]``.
+
+    ``moments[1:]`` are the independent-volume surrogates (variances ``truth``) on the same
+    clusters. Returns (fit, var_jk (B, n_max), (<W_n>, var(W_n))).
+    """
+    mom = moments[0]
+    scale, scale_err = surrogate_error_scale(
+        moments[1:], truth, n_particles, st.n_lo, grid_points=st.grid_points
+    )
+    mean, var = mom.mean_var()
+    var_jk = mom.jackknife()[1]
+    fit = extensivity_fit(
+        mom.n,
+        var,
+        var_jk,
+        n_particles,
+        n_lo=st.n_lo,
+        grid_points=st.grid_points,
+        chi2_max=st.chi2_max,
+        shift_z=st.shift_z,
+        error_scale=scale if np.isfinite(scale) else 1.0,
+    )
+    fit["error_scale_err"] = scale_err
+    return fit, var_jk, (mean, var)
+
+
+class PackingFluctuations:
+    """Cluster moments and extensivity fits of one ``Packing``:
+    ``PackingFluctuations(settings).compute(packing) -> FluctuationResult``.
+
+    W_i = Voronoi volume / V_g; clusters grow on the largest component of the force-carrying
+    contacts (geometric contacts within ``gap_tol`` d when the packing has none); var(W_n)
+    is fitted by ``extensivity_fit`` (var(W_n) = sigma2 n (1 - n/N) + b n^(2/3)) with
+    jackknife errors scaled by independent-volume surrogates (``surrogate_error_scale``);
+    the n-nearest-centre clusters are the cross-check (module docstring).
+    """
+
+    def __init__(self, settings):
+        self.settings = FluctuationSettings.from_config(settings)
+
+    def compute(self, packing) -> FluctuationResult:
+        from analysis.packing import geometric_contacts
+        from analysis.structure import s_kmin
+        from analysis.voronoi import voronoi_volumes
+
+        st = self.settings
+        vg = packing.grain_volume
+        w = voronoi_volumes(packing) / vg
+        if len(packing.contacts):
+            pairs, source = packing.contacts, "force-carrying contacts (contacts.dump)"
+        else:
+            pairs, _ = geometric_contacts(packing, st.gap_tol)
+            source = f"geometric contacts, gap <= {st.gap_tol:g} d"
+        comp = largest_component(adjacency(pairs, packing.N))
+        members = np.flatnonzero(comp)
+        n_max = max(1, int(np.floor(st.n_max_fraction * packing.N)))
+        n_max = min(n_max, len(members))
+        rng = np.random.default_rng(st.seed)
+        seeds = members
+        if st.n_seeds and st.n_seeds < len(members):
+            seeds = np.sort(rng.choice(members, size=st.n_seeds, replace=False))
+        # The n-nearest-centre cross-check seeds from any particle, at most euclid_seeds.
+        n_euclid = min(st.n_seeds or packing.N, st.euclid_seeds or packing.N)
+        all_seeds = np.arange(packing.N)
+        if n_euclid < packing.N:
+            all_seeds = np.sort(rng.choice(packing.N, size=n_euclid, replace=False))
+        b = st.blocks_per_side
+        blocks = seed_blocks(packing.positions[seeds], packing.box_lo, packing.box_length, b)
+        log.info("N=%d, component %d, seeds %d, n_max %d", packing.N, len(members),
+                 len(seeds), n_max)  # fmt: skip
+        # Independent-volume surrogates on the same clusters calibrate the jackknife errors.
+        # Their stream is not the tie-break's (default_rng(seed)), else values and ranks
+        # would correlate.
+        surrogate_rng = np.random.default_rng([st.seed, 2])
+        surrogates = surrogate_rng.standard_normal((st.surrogates, packing.N))
+        fields_ = np.vstack([w, surrogates])
+        grid = log_grid(n_max, st.grid_points)  # the surrogates are needed on the fit grid
+        moms = cluster_moments(
+            fields_,
+            pairs,
+            packing.positions,
+            packing.box_length,
+            seeds,
+            blocks,
+            n_max,
+            tie_break=st.tie_break,
+            tie_seed=st.seed,
+            surrogate_sizes=grid,
+        )
+        mom = moms[0]
+        truth = surrogates[:, members].var(1, ddof=1)
+        fit, var_jk, (mean, var) = _calibrated_fit(moms, truth, packing.N, st)
+        e_blocks = seed_blocks(packing.positions[all_seeds], packing.box_lo, packing.box_length,
+                               b)  # fmt: skip
+        e_moms = euclid_cluster_moments(
+            fields_, packing.positions, packing.box_length, all_seeds, e_blocks, n_max,
+            surrogate_sizes=grid,
+        )  # fmt: skip
+        e_fit, e_var_jk, (e_mean, e_var) = _calibrated_fit(
+            e_moms, surrogates.var(1, ddof=1), packing.N, st
+        )
+        table = {
+            "n": mom.n,
+            "mean_W": mean,
+            "mean_W_err": fit["error_scale"] * jackknife_error(mom.jackknife()[0]),
+            "var_W": var,
+            "var_W_err": fit["error_scale"] * jackknife_error(var_jk),
+            "n_clusters": mom.count.sum(0).astype(np.int64),
+            "mean_W_euclid": e_mean,
+            "var_W_euclid": e_var,
+            "var_W_euclid_err": e_fit["error_scale"] * jackknife_error(e_var_jk),
+        }
+        phi = packing.N * vg / packing.volume
+        sk = s_kmin(packing.positions, packing.box_length)
+        s2_nmax, s2_nmax_err = var_per_n_at(mom.n, var, var_jk, n_max)
+        s2_nmax_err *= fit["error_scale"]
+        try:
+            plateau = plateau_ratio(mom.n, var, packing.N)
+            plateau_err = fit["error_scale"] * plateau_ratio_error(mom.n, var_jk, packing.N)
+        except ValueError as exc:  # N < 100, or n_max_fraction < 0.1: no N/100 or N/10
+            log.warning("plateau ratio: %s", exc)
+            plateau = plateau_err = float("nan")
+        # <W_n> = n V_g / phi: the largest relative deviation is a check on the cluster rule.
+        mean_dev = float(np.nanmax(np.abs(mean / (mom.n / phi) - 1.0)))
+        record = dict(fit)
+        record.update(
+            fit_status=record.pop("status"),
+            sigma2_euclid=e_fit["sigma2"],
+            sigma2_euclid_err=e_fit["sigma2_err"],
+            error_scale_euclid=e_fit["error_scale"],
+            surface_b_euclid=e_fit["surface_b"],
+            chi2_dof_euclid=e_fit["chi2_dof"],
+            fit_status_euclid=e_fit["status"],
+            S_kmin=sk,
+            sigma2_sk=sk / phi**2,
+            sigma2_nmax=s2_nmax,
+            sigma2_nmax_err=s2_nmax_err,
+            plateau=plateau,
+            plateau_err=plateau_err,
+            phi=phi,
+            mean_W_dev=mean_dev,
+            var_W1=float(var[0]),
+            n_seeds=len(seeds),
+            n_seeds_euclid=len(all_seeds),
+            n_component=len(members),
+            n_blocks=int((mom.count.sum(1) > 0).sum()),
+            contact_source=source,
+            n_contacts=len(pairs),
+            cluster_rule=CLUSTER_RULE,
+            fit_euclid={k: v for k, v in e_fit.items() if k.startswith("fit_")},
+            config=st.as_dict(),
+        )
+        return FluctuationResult(table, record)

@@ -24,8 +24,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 def one(m: int, n_seeds: int) -> dict:
     import numpy as np
 
+    from analysis.fluctuations import FluctuationSettings, PackingFluctuations
     from analysis.packing import Packing, geometric_contacts
-    from analysis.steps.fluctuations import packing_fluctuations
     from analysis.voronoi import voronoi_volumes
 
     d = 1e-4
@@ -48,15 +48,16 @@ def one(m: int, n_seeds: int) -> dict:
     from analysis.campaign import validate_config
 
     cfg = validate_config({"sweep": {"N": p.N}, "fluctuations": {"n_seeds": n_seeds}})
-    table, fit = packing_fluctuations(p, cfg["fluctuations"])
+    result = PackingFluctuations(FluctuationSettings.from_config(cfg["fluctuations"])).compute(p)
+    n_sizes, fit = len(result.table["n"]), result.record
     t_all = time.perf_counter() - t0
     return {
         "N": p.N,
         "n_seeds": fit["n_seeds"],
-        "n_max": int(table["n"].max()),
+        "n_max": int(result.table["n"].max()),
         "voronoi_s": round(t_vor, 3),
         "stage_s": round(t_all, 3),
-        "us_per_cluster_member": round(1e6 * (t_all - t_vor) / (fit["n_seeds"] * len(table)), 4),
+        "us_per_cluster_member": round(1e6 * (t_all - t_vor) / (fit["n_seeds"] * n_sizes), 4),
         "peak_rss_MiB": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "status": fit["fit_status"],
     }

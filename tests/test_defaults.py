@@ -58,9 +58,13 @@ def test_steps_receive_the_schema_defaults():
     """The rules pass a config section whole; its settings object, built from the validated
     empty config, holds the schema's defaults and nothing of its own."""
     from analysis.equation_of_state import EOSSettings
+    from analysis.fluctuations import FluctuationSettings
 
     schema = load_schema()["properties"]
-    for section, settings in {"equation_of_state": EOSSettings}.items():
+    for section, settings in {
+        "equation_of_state": EOSSettings,
+        "fluctuations": FluctuationSettings,
+    }.items():
         built = settings.from_config(_default_config()[section]).as_dict()
         defaults = {k: p["default"] for k, p in schema[section]["properties"].items()}
         assert built == {k: defaults[k] for k in built}, section

@@ -13,12 +13,18 @@ from analysis import fluctuations as fl
 from analysis.campaign import ConfigError, validate_config
 from analysis.io import sidecar_path
 from analysis.packing import Packing
-from analysis.steps.fluctuations import fluctuation_tables, fluctuations, packing_fluctuations
+from analysis.steps.fluctuations import fluctuation_tables, fluctuations
 
 #: The schema defaults of the fluctuations section.
 FL = validate_config({})["fluctuations"]
 TIE, GRID = FL["tie_break"], FL["grid_points"]
 FIT = dict(grid_points=GRID, chi2_max=FL["chi2_max"], shift_z=FL["shift_z"])
+
+
+def packing_fluctuations(packing, section):
+    """The core's PackingFluctuations on one packing: (per-n DataFrame, record)."""
+    result = fl.PackingFluctuations(fl.FluctuationSettings.from_config(section)).compute(packing)
+    return pd.DataFrame(result.table), result.record
 
 
 def settings(**overrides) -> dict:
@@ -520,3 +526,11 @@ def test_plateau_reference_values_and_verdict():
     np.testing.assert_allclose(res["z"][:3], [0.0, 0.2 * ref / 0.1, 5.0])
     assert res["expected_within"] == pytest.approx(0.9545, abs=1e-4)
     assert res["expected_within_err"] == pytest.approx(np.sqrt(0.9545 * 0.0455 / 3), rel=1e-3)
+
+
+def test_settings_take_the_section_whole_and_name_a_missing_key():
+    section = settings()
+    st = fl.FluctuationSettings.from_config(section)
+    assert st.as_dict() == {k: v for k, v in section.items() if k not in ("color_by", "max_curves")}
+    with pytest.raises(KeyError, match=r"fluctuations: missing config keys \['n_lo'\]"):
+        fl.FluctuationSettings.from_config({k: v for k, v in section.items() if k != "n_lo"})

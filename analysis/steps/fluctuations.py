@@ -1,7 +1,8 @@
 """Steps ``fluctuations`` (one packing), ``fluctuation_tables`` (all packings), ``fig1b``.
 
-``fluctuations`` reads the files of one packing (``dump``, ``contacts``, ``summary``) and
-writes, under ``results/fluctuations/{sp}/``:
+``fluctuations`` reads the files of one packing (``dump``, ``contacts``, ``summary``), calls
+``analysis.fluctuations.PackingFluctuations`` (the numerics) and writes, under
+``results/fluctuations/{sp}/``:
 
 - ``clusters.csv``: one row per cluster size n = 1..n_max: ``n``, ``mean_W``,
   ``mean_W_err``, ``var_W``, ``var_W_err``, ``n_clusters`` for clusters grown on the
@@ -24,7 +25,6 @@ from __future__ import annotations
 import logging
 import math
 
-import numpy as np
 import pandas as pd
 
 from analysis import fluctuations as fl
@@ -36,160 +36,8 @@ from analysis.io import (
     read_packing_files,
     versions,
 )
-from analysis.packing import geometric_contacts
-from analysis.structure import s_kmin
-from analysis.voronoi import voronoi_volumes
 
 log = logging.getLogger(__name__)
-
-CLUSTER_RULE = (
-    "clusters grow on the largest connected component of the contact network; order from "
-    "a seed by (BFS hop level, tie-break, row index); the n-cluster is the first n "
-    "particles. Cross-check: the seed and its n - 1 nearest centres. Errors: delete-one-"
-    "block jackknife over b^3 spatial blocks of seeds"
-)
-
-#: Keys of the fluctuations section that only the figure reads.
-FIGURE_KEYS = ("color_by", "max_curves")
-
-
-def _fit(moments: list, truth: np.ndarray, n_particles: int, cfg: dict) -> tuple:
-    """Surrogate-calibrated extensivity fit of the packing's moments ``moments[0]``.
-
-    ``moments[1:]`` are the independent-volume surrogates (variances ``truth``) on the same
-    clusters. Returns (fit, var_jk (B, n_max), (<W_n>, var(W_n))).
-    """
-    mom = moments[0]
-    scale, scale_err = fl.surrogate_error_scale(
-        moments[1:], truth, n_particles, cfg["n_lo"], grid_points=cfg["grid_points"]
-    )
-    mean, var = mom.mean_var()
-    var_jk = mom.jackknife()[1]
-    fit = fl.extensivity_fit(
-        mom.n,
-        var,
-        var_jk,
-        n_particles,
-        n_lo=cfg["n_lo"],
-        grid_points=cfg["grid_points"],
-        chi2_max=cfg["chi2_max"],
-        shift_z=cfg["shift_z"],
-        error_scale=scale if np.isfinite(scale) else 1.0,
-    )
-    fit["error_scale_err"] = scale_err
-    return fit, var_jk, (mean, var)
-
-
-def packing_fluctuations(packing, config: dict) -> tuple[pd.DataFrame, dict]:
-    """Cluster moments and extensivity fits of one ``Packing`` (no file I/O).
-
-    ``config`` is the validated ``fluctuations`` section. Returns the per-n table (W in
-    V_g) and the fit record (see the module docstring and ``DENSITY_COLUMNS``).
-    """
-    cfg = config
-    vg = packing.grain_volume
-    w = voronoi_volumes(packing) / vg
-    if len(packing.contacts):
-        pairs, source = packing.contacts, "force-carrying contacts (contacts.dump)"
-    else:
-        pairs, _ = geometric_contacts(packing, cfg["gap_tol"])
-        source = f"geometric contacts, gap <= {cfg['gap_tol']:g} d"
-    comp = fl.largest_component(fl.adjacency(pairs, packing.N))
-    members = np.flatnonzero(comp)
-    n_max = max(1, int(np.floor(cfg["n_max_fraction"] * packing.N)))
-    n_max = min(n_max, len(members))
-    rng = np.random.default_rng(cfg["seed"])
-    seeds = members
-    if cfg["n_seeds"] and cfg["n_seeds"] < len(members):
-        seeds = np.sort(rng.choice(members, size=cfg["n_seeds"], replace=False))
-    # The n-nearest-centre cross-check seeds from any particle, at most euclid_seeds of them.
-    n_euclid = min(cfg["n_seeds"] or packing.N, cfg["euclid_seeds"] or packing.N)
-    all_seeds = np.arange(packing.N)
-    if n_euclid < packing.N:
-        all_seeds = np.sort(rng.choice(packing.N, size=n_euclid, replace=False))
-    b = cfg["blocks_per_side"]
-    blocks = fl.seed_blocks(packing.positions[seeds], packing.box_lo, packing.box_length, b)
-    log.info("N=%d, component %d, seeds %d, n_max %d", packing.N, len(members), len(seeds), n_max)
-    # Independent-volume surrogates on the same clusters calibrate the jackknife errors. Their
-    # stream is not the tie-break's (default_rng(seed)), else values and ranks would correlate.
-    surrogate_rng = np.random.default_rng([cfg["seed"], 2])
-    surrogates = surrogate_rng.standard_normal((cfg["surrogates"], packing.N))
-    fields = np.vstack([w, surrogates])
-    grid = fl.log_grid(n_max, cfg["grid_points"])  # the surrogates are needed on the fit grid only
-    moms = fl.cluster_moments(
-        fields,
-        pairs,
-        packing.positions,
-        packing.box_length,
-        seeds,
-        blocks,
-        n_max,
-        tie_break=cfg["tie_break"],
-        tie_seed=cfg["seed"],
-        surrogate_sizes=grid,
-    )
-    mom = moms[0]
-    fit, var_jk, (mean, var) = _fit(moms, surrogates[:, members].var(1, ddof=1), packing.N, cfg)
-    e_blocks = fl.seed_blocks(packing.positions[all_seeds], packing.box_lo, packing.box_length, b)
-    e_moms = fl.euclid_cluster_moments(
-        fields, packing.positions, packing.box_length, all_seeds, e_blocks, n_max,
-        surrogate_sizes=grid,
-    )  # fmt: skip
-    e_fit, e_var_jk, (e_mean, e_var) = _fit(e_moms, surrogates.var(1, ddof=1), packing.N, cfg)
-    table = pd.DataFrame(
-        {
-            "n": mom.n,
-            "mean_W": mean,
-            "mean_W_err": fit["error_scale"] * fl.jackknife_error(mom.jackknife()[0]),
-            "var_W": var,
-            "var_W_err": fit["error_scale"] * fl.jackknife_error(var_jk),
-            "n_clusters": mom.count.sum(0).astype(np.int64),
-            "mean_W_euclid": e_mean,
-            "var_W_euclid": e_var,
-            "var_W_euclid_err": e_fit["error_scale"] * fl.jackknife_error(e_var_jk),
-        }
-    )
-    phi = packing.N * vg / packing.volume
-    sk = s_kmin(packing.positions, packing.box_length)
-    s2_nmax, s2_nmax_err = fl.var_per_n_at(mom.n, var, var_jk, n_max)
-    s2_nmax_err *= fit["error_scale"]
-    try:
-        plateau = fl.plateau_ratio(mom.n, var, packing.N)
-        plateau_err = fit["error_scale"] * fl.plateau_ratio_error(mom.n, var_jk, packing.N)
-    except ValueError as exc:  # N < 100, or n_max_fraction < 0.1: no N/100 or N/10 cluster
-        log.warning("plateau ratio: %s", exc)
-        plateau = plateau_err = float("nan")
-    # <W_n> = n V_g / phi: the largest relative deviation is a check on the cluster rule.
-    mean_dev = float(np.nanmax(np.abs(mean / (mom.n / phi) - 1.0)))
-    record = dict(fit)
-    record.update(
-        fit_status=record.pop("status"),
-        sigma2_euclid=e_fit["sigma2"],
-        sigma2_euclid_err=e_fit["sigma2_err"],
-        error_scale_euclid=e_fit["error_scale"],
-        surface_b_euclid=e_fit["surface_b"],
-        chi2_dof_euclid=e_fit["chi2_dof"],
-        fit_status_euclid=e_fit["status"],
-        S_kmin=sk,
-        sigma2_sk=sk / phi**2,
-        sigma2_nmax=s2_nmax,
-        sigma2_nmax_err=s2_nmax_err,
-        plateau=plateau,
-        plateau_err=plateau_err,
-        phi=phi,
-        mean_W_dev=mean_dev,
-        var_W1=float(var[0]),
-        n_seeds=len(seeds),
-        n_seeds_euclid=len(all_seeds),
-        n_component=len(members),
-        n_blocks=int((mom.count.sum(1) > 0).sum()),
-        contact_source=source,
-        n_contacts=len(pairs),
-        cluster_rule=CLUSTER_RULE,
-        fit_euclid={k: v for k, v in e_fit.items() if k.startswith("fit_")},
-        config=dict(cfg),
-    )
-    return table, record
 
 
 def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> None:
@@ -199,8 +47,8 @@ def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> Non
     missing = [k for k in [*STATE_POINT_COLUMNS, "Z", "id"] if k not in state]
     if missing:
         raise KeyError(f"{summary}: missing key(s) {missing}")
-    cfg = {k: v for k, v in config.items() if k not in FIGURE_KEYS}
-    table, fit = packing_fluctuations(packing, cfg)
+    result = fl.PackingFluctuations(fl.FluctuationSettings.from_config(config)).compute(packing)
+    table, fit = pd.DataFrame(result.table), result.record
     rec = {"sp": state["id"], **{k: state[k] for k in STATE_POINT_COLUMNS}, "Z": state["Z"]}
     rec.update(fit)
     rec["provenance"] = {
@@ -315,7 +163,7 @@ def fluctuation_tables(clusters, records, fluctuations, density, config: dict) -
     prov = {
         "inputs": [str(p) for p in records],
         "units": "W in V_g; sigma2 = var(W_n)/n in V_g^2 per particle",
-        "cluster_rule": CLUSTER_RULE,
+        "cluster_rule": fl.CLUSTER_RULE,
         "columns": "see analysis.steps.fluctuations.DENSITY_COLUMNS",
         "config": dict(config),
     }
