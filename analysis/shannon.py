@@ -126,6 +126,8 @@ former searchsorted / matrix kernel (only the speed differs, BENCHMARKS.md).
 
 from __future__ import annotations
 
+import dataclasses
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,6 +137,9 @@ from scipy.special import digamma
 
 from analysis.graph import as_simple_pairs, bfs_shells, csr_graph, neighbour_table, prefix_table
 from analysis.packing import minimum_image
+from analysis.voronoi import voronoi_network
+
+log = logging.getLogger(__name__)
 
 __all__ = [
     "BIAS_CORRECTIONS",
@@ -165,6 +170,12 @@ __all__ = [
     "increment_trend",
     "entropy_from_census",
     "shannon_entropy",
+    "ShannonSettings",
+    "readings",
+    "growth_options",
+    "estimator_options",
+    "PackingShannon",
+    "PackingShannonResult",
 ]
 
 BIAS_CORRECTIONS = ("none", "miller_madow", "grassberger", "chao_shen")
@@ -1424,3 +1435,253 @@ def shannon_entropy(
     else:
         raise ValueError(f"rule must be one of {GROWTH_RULES}, got {rule!r}")
     return entropy_from_census(census, **estimate)
+
+
+# --------------------------------------------------------------------------- one packing
+OTHER_NETWORK = {"voronoi": "contact", "contact": "voronoi"}
+
+
+@dataclass(frozen=True)
+class ShannonSettings:
+    """The ``shannon`` config section (the schema, workflow/schemas/config.schema.yaml,
+    describes, bounds and defaults every key). No defaults here: ``from_config``."""
+
+    n_min: int
+    n_max: int
+    m: int
+    m_systematics: int
+    rule: str
+    alternative_rules: tuple
+    boundary: str
+    network: str
+    min_face_area: tuple
+    systematics: bool
+    sys_factors: tuple
+    mark_seed: bool
+    bias_correction: str
+    window_n_min: int
+    ceiling_margin: float
+    max_class_fraction: float
+    s_estimator: str
+    s_window: tuple
+    limit_n_min: int
+    limit_increments: int
+    trend_sigma: float
+    s_n: int
+    blocks_per_side: int
+    seed: int
+
+    @classmethod
+    def from_config(cls, section) -> ShannonSettings:
+        """From the ``shannon`` config section, whole (lists become tuples); a missing key
+        is named."""
+        if isinstance(section, cls):
+            return section
+        names = [f.name for f in dataclasses.fields(cls)]
+        missing = [k for k in names if k not in section]
+        if missing:
+            raise KeyError(f"shannon: missing config keys {missing}")
+        return cls(**{k: tuple(v) if isinstance(v, list) else v
+                      for k, v in ((k, section[k]) for k in names)})  # fmt: skip
+
+
+def readings(settings) -> list[dict]:
+    """The readings of one `shannon` section: the primary first, then one-factor changes.
+
+    Each is ``{name, rule, network, min_face_area, factor}`` (min_face_area NaN on the
+    contact network; factor: the one changed, '' for the primary, else face_cut, network,
+    rule or rule_network).
+    """
+    st = ShannonSettings.from_config(settings)
+    cuts = [float(a) for a in st.min_face_area]
+    rule, net = st.rule, st.network
+
+    def reading(rule, net, cut, factor):
+        cut = cut if net == "voronoi" else float("nan")
+        name = f"{rule}/{net}" + (f"/cut{cut:g}" if net == "voronoi" else "")
+        return dict(name=name, rule=rule, network=net, min_face_area=cut, factor=factor)
+
+    out = [reading(rule, net, cuts[0], "")]
+    if st.systematics:
+        if net == "voronoi":
+            out += [reading(rule, net, c, "face_cut") for c in cuts[1:]]
+        out.append(reading(rule, OTHER_NETWORK[net], cuts[0], "network"))
+        others = [r for r in st.alternative_rules if r != rule]
+        out += [reading(r, net, cuts[0], "rule") for r in others]
+        out += [
+            reading(r, OTHER_NETWORK[net], cuts[0], "rule_network")
+            for r in others
+            if r != "deterministic"
+        ]
+    return out
+
+
+def growth_options(settings) -> dict:
+    """Cluster-census keyword arguments (``census_*``) from the `shannon` section."""
+    st = ShannonSettings.from_config(settings)
+    return dict(mark_seed=st.mark_seed, blocks_per_side=st.blocks_per_side)
+
+
+def estimator_options(settings) -> dict:
+    """``entropy_from_census`` keyword arguments from the `shannon` section."""
+    st = ShannonSettings.from_config(settings)
+    return dict(
+        bias_correction=st.bias_correction,
+        window_start=st.window_n_min,
+        ceiling_margin=st.ceiling_margin,
+        max_class_fraction=st.max_class_fraction,
+        s_estimator=st.s_estimator,
+        s_n=st.s_n,
+        s_window=tuple(st.s_window),
+        limit_n_min=st.limit_n_min,
+        limit_increments=st.limit_increments,
+        trend_sigma=st.trend_sigma,
+    )
+
+
+@dataclass(frozen=True)
+class PackingShannonResult:
+    """Rows of one packing's readings, without its state point (the step adds it):
+    ``H_rows``, one per reading per n (columns of ``analysis.steps.shannon.H_COLUMNS``);
+    ``entropy_rows``, one per reading (``ENTROPY_COLUMNS`` but phi, Z, and
+    ``LIMIT_COLUMNS``), the primary first with its s_sys."""
+
+    H_rows: list
+    entropy_rows: list
+
+
+class PackingShannon:
+    """H(n) and s of every reading of one packing (``readings``):
+    ``PackingShannon(settings).compute(packing, tag) -> PackingShannonResult``.
+
+    The reading k draws from ``default_rng([seed, tag, k])`` (tag: an integer naming the
+    packing, the step's crc32 of its folder name). The primary's s_sys = max |s(reading) -
+    s(primary)| over the alternative readings with a finite s whose factor is in
+    ``sys_factors`` (NaN if none). Entropies in nats (lambda = 1), s per particle.
+    """
+
+    def __init__(self, settings):
+        self.settings = ShannonSettings.from_config(settings)
+
+    def _one_reading(self, packing, pairs, rd, rng, alternative) -> ShannonResult:
+        st = self.settings
+        n_values = np.arange(st.n_min, st.n_max + 1)
+        m = st.m_systematics if alternative else st.m
+        grow = growth_options(st)
+        args = (pairs, packing.positions, packing.box_length, n_values)
+        if rd["rule"] == "random_point":
+            census = census_random_point(*args, m, rng, **grow)
+        elif rd["rule"] == "grown":
+            census = census_grown(*args, m, rng, boundary=st.boundary, **grow)
+        else:
+            seeds, weights = draw_seeds(packing.N, m, rng)
+            census = census_deterministic(*args, seeds, weights, **grow)
+        kw = estimator_options(st)
+        res = entropy_from_census(census, **kw)
+        if alternative and st.s_estimator == "fixed" and res.n_hi is not None:
+            if res.n_hi < st.s_n:  # s_n unresolved in this reading: its largest resolved n
+                res = entropy_from_census(census, **{**kw, "s_n": res.n_hi})
+        return res
+
+    def _s_n_used(self, res: ShannonResult) -> float:
+        """The n whose increment is s (NaN without a window or for non-fixed estimators)."""
+        st = self.settings
+        if st.s_estimator != "fixed" or res.n_hi is None or not np.isfinite(res.s):
+            return float("nan")
+        return float(min(st.s_n, res.n_hi))
+
+    def _limit_columns(self, res: ShannonResult, rd: dict) -> dict:
+        """The limit n -> infinity columns of one reading."""
+        w = res.s_window_used
+        return dict(
+            s_window="" if w is None else f"{w[0]}-{w[1]}",
+            s_lo=res.s_lo,
+            s_lo_err=res.s_lo_err,
+            s_hi=res.s_hi,
+            s_hi_err=res.s_hi_err,
+            s_sys_lo=max(res.s - res.s_lo, 0.0) if np.isfinite(res.s_lo) else np.nan,
+            s_sys_hi=max(res.s_hi - res.s, 0.0) if np.isfinite(res.s_hi) else np.nan,
+            dH_slope=res.dH_slope,
+            dH_slope_err=res.dH_slope_err,
+            converged=bool(res.converged),
+            s_extrapolate=res.s_extrapolate,
+            s_extrapolate_err=res.s_extrapolate_err,
+            boundary=self.settings.boundary if rd["rule"] == "grown" else "",
+        )
+
+    def compute(self, packing, tag: int) -> PackingShannonResult:
+        st = self.settings
+        if packing.N < st.n_max:
+            raise ValueError(f"N = {packing.N} particles < shannon.n_max = {st.n_max}")
+        vor_pairs, area_rel = voronoi_network(packing, 0.0)
+        h_rows, e_rows = [], []
+        for k, rd in enumerate(readings(st)):
+            if rd["network"] == "voronoi":
+                pairs = vor_pairs[area_rel >= rd["min_face_area"]]
+            else:
+                pairs = packing.contacts
+            pairs = as_simple_pairs(pairs, packing.N)
+            mean_degree = 2.0 * len(pairs) / packing.N
+            rng = np.random.default_rng([st.seed, tag, k])
+            res = self._one_reading(packing, pairs, rd, rng, alternative=k > 0)
+            log.info("%s: <k>=%.3f, classes=%s, s=%.4f +- %.4f, window=%s..%s %s", rd["name"],
+                     mean_degree, res.classes.tolist(), res.s, res.s_err, res.n_lo, res.n_hi,
+                     res.reason)  # fmt: skip
+            in_window = (
+                (res.n >= res.n_lo) & (res.n <= res.n_hi)
+                if res.n_lo is not None
+                else np.zeros(len(res.n), bool)
+            )
+            common = dict(
+                reading=rd["name"],
+                rule=rd["rule"],
+                network=rd["network"],
+                min_face_area=rd["min_face_area"],
+                factor=rd["factor"],
+                primary=k == 0,
+                in_s_sys=k > 0 and rd["factor"] in st.sys_factors,
+                mean_degree=mean_degree,
+            )
+            for j in range(len(res.n)):
+                h_rows.append(
+                    dict(
+                        common,
+                        n=int(res.n[j]),
+                        m=res.m,
+                        m_eff=int(res.m_eff[j]),
+                        classes=int(res.classes[j]),
+                        coverage=res.coverage[j],
+                        H=res.H[j],
+                        H_err=res.H_err[j],
+                        dH=res.dH[j],
+                        dH_err=res.dH_err[j],
+                        H_plugin=res.H_plugin[j],
+                        H_plugin_m=res.H_plugin_m[j],
+                        ln_m_eff=res.ceiling[j],
+                        in_window=bool(in_window[j]),
+                        n_samples=int(res.n_samples[j]),
+                    )
+                )
+            e_rows.append(
+                dict(
+                    common,
+                    s=res.s,
+                    s_err=res.s_err,
+                    s_sys=np.nan,
+                    n_window="" if res.n_lo is None else f"{res.n_lo}-{res.n_hi}",
+                    n_lo=res.n_lo if res.n_lo is not None else np.nan,
+                    n_hi=res.n_hi if res.n_hi is not None else np.nan,
+                    m=res.m,
+                    m_eff=int(res.m_eff.max()),
+                    bias_correction=st.bias_correction,
+                    s_estimator=st.s_estimator,
+                    s_n_used=self._s_n_used(res),
+                    reason=res.reason,
+                    **self._limit_columns(res, rd),
+                )
+            )
+        alt = np.array([r["s"] for r in e_rows if r["in_s_sys"]], dtype=float)
+        alt = alt[np.isfinite(alt)]
+        if len(alt) and np.isfinite(e_rows[0]["s"]):
+            e_rows[0]["s_sys"] = float(np.max(np.abs(alt - e_rows[0]["s"])))
+        return PackingShannonResult(h_rows, e_rows)

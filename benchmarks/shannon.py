@@ -32,7 +32,7 @@ import numpy as np
 from analysis import shannon as sh
 from analysis.campaign import validate_config
 from analysis.packing import Packing
-from analysis.steps.shannon import estimator_options, growth_options
+from analysis.shannon import estimator_options, growth_options
 from analysis.voronoi import voronoi_network
 
 #: The schema defaults of the shannon section: growth and estimator options.

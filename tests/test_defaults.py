@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import importlib
 import math
 import pkgutil
@@ -59,13 +60,16 @@ def test_steps_receive_the_schema_defaults():
     empty config, holds the schema's defaults and nothing of its own."""
     from analysis.equation_of_state import EOSSettings
     from analysis.fluctuations import FluctuationSettings
+    from analysis.shannon import ShannonSettings
 
     schema = load_schema()["properties"]
     for section, settings in {
         "equation_of_state": EOSSettings,
         "fluctuations": FluctuationSettings,
+        "shannon": ShannonSettings,
     }.items():
-        built = settings.from_config(_default_config()[section]).as_dict()
+        built = dataclasses.asdict(settings.from_config(_default_config()[section]))
+        built = {k: list(v) if isinstance(v, tuple) else v for k, v in built.items()}
         defaults = {k: p["default"] for k, p in schema[section]["properties"].items()}
         assert built == {k: defaults[k] for k in built}, section
 

@@ -13,16 +13,15 @@ import pytest
 from analysis import shannon as sh
 from analysis.campaign import validate_config
 from analysis.packing import Packing, minimum_image
-from analysis.steps.shannon import estimator_options, growth_options
 from analysis.voronoi import voronoi_network
 
 #: The schema defaults of the shannon section.
 SH = validate_config({})["shannon"]
 #: Growth options at their schema values.
-GROW = growth_options(SH)
+GROW = sh.growth_options(SH)
 #: Estimator options at their schema values, but s = the last resolved dH ("last"), which
 #: these tests of the estimator use (no s_n needed).
-EST = {**estimator_options(SH), "s_estimator": "last"}
+EST = {**sh.estimator_options(SH), "s_estimator": "last"}
 del EST["s_n"]
 
 
@@ -615,7 +614,8 @@ def packing_paths(folder):
 
 
 def test_shannon_steps_end_to_end(tmp_path):
-    from analysis.steps.shannon import readings, shannon, shannon_figure, shannon_tables
+    from analysis.shannon import readings
+    from analysis.steps.shannon import shannon, shannon_figure, shannon_tables
 
     cfg = shannon_config(**STEP_PARAMS)
     names = [r["name"] for r in readings(cfg)]
@@ -991,3 +991,11 @@ def test_limit_fields_of_a_census():
     res2 = from_census(census, s_estimator="plateau", s_window=(9, 10), window_start=3,
                        ceiling_margin=1.0, max_class_fraction=0.3)  # fmt: skip
     assert res2.s_window_used == (res2.n_hi - 1, res2.n_hi) and "not resolved" in res2.reason
+
+
+def test_settings_take_the_section_whole_and_name_a_missing_key():
+    st = sh.ShannonSettings.from_config(SH)
+    assert st.s_window == tuple(SH["s_window"]) and sh.ShannonSettings.from_config(st) is st
+    assert sh.estimator_options(st) == sh.estimator_options(SH)
+    with pytest.raises(KeyError, match=r"shannon: missing config keys \['s_n'\]"):
+        sh.ShannonSettings.from_config({k: v for k, v in SH.items() if k != "s_n"})

@@ -284,13 +284,11 @@ def test_protocol_rows_of_the_tiny_packing(results, tmp_path):
 
 
 def test_shannon_calibration_same_s_on_every_grid(results, tmp_path):
-    from analysis.steps.shannon import estimator_options
-
     section = {"n_max": 9, "m": 40_000, "m_systematics": 20_000, "s_n": 7, "s_window": [7, 9]}
     cfg = validate_config({"shannon": section})["shannon"]
     table, out = tmp_path / "cal.csv", tmp_path / "cal.md"
     folders = [results / "packing" / SP]
-    shannon_calibration.study_shannon_calibration(folders, cfg, estimator_options, table, out)
+    shannon_calibration.study_shannon_calibration(folders, cfg, table, out)
     df = pd.read_csv(table)
     assert sorted(df.b.unique()) == list(shannon_calibration.COARSE)
     one = df[df.sp == SP].drop_duplicates("b")

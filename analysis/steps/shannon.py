@@ -1,6 +1,7 @@
 """Steps `shannon`, `shannon_tables`, `shannon_figure`: Shannon entropy of cluster classes.
 
-`shannon` (one packing, the files of its rule): H(n) and s (``analysis.shannon``) for the
+`shannon` (one packing, the files of its rule): H(n) and s (``analysis.shannon``:
+``PackingShannon(settings).compute``, the numerics of this step) for the
 *primary reading* of the paper's recipe and, with ``systematics``, for each alternative
 reading changed in one factor at a time:
 
@@ -50,11 +51,9 @@ import logging
 import zlib
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from analysis import shannon as core
-from analysis.graph import as_simple_pairs
 from analysis.io import (
     STATE_POINT_COLUMNS,
     atomic_savefig,
@@ -62,11 +61,10 @@ from analysis.io import (
     read_json,
     read_packing_files,
 )
-from analysis.voronoi import voronoi_network
 
 log = logging.getLogger(__name__)
 
-__all__ = ["shannon", "shannon_tables", "shannon_figure", "readings"]
+__all__ = ["shannon", "shannon_tables", "shannon_figure"]
 
 #: What identifies a reading (columns of both per-packing tables).
 READING_COLUMNS = [
@@ -133,40 +131,9 @@ LIMIT_COLUMNS = [
     "s_extrapolate_err",
     "boundary",
 ]
-OTHER_NETWORK = {"voronoi": "contact", "contact": "voronoi"}
 #: Readings whose factor is one of these are rows of their own in shannon_entropy.csv
 #: (every cluster rule on every network), beside the primary; face cuts are not.
 OWN_ROW_FACTORS = ("network", "rule", "rule_network")
-
-
-def readings(config: dict) -> list[dict]:
-    """The readings of one `shannon` config: the primary first, then one-factor changes.
-
-    Each is ``{name, rule, network, min_face_area, factor}`` (min_face_area NaN on the
-    contact network; factor: the one changed, '' for the primary, else face_cut, network or
-    rule).
-    """
-    cuts = [float(a) for a in config["min_face_area"]]
-    rule, net = config["rule"], config["network"]
-
-    def reading(rule, net, cut, factor):
-        cut = cut if net == "voronoi" else float("nan")
-        name = f"{rule}/{net}" + (f"/cut{cut:g}" if net == "voronoi" else "")
-        return dict(name=name, rule=rule, network=net, min_face_area=cut, factor=factor)
-
-    out = [reading(rule, net, cuts[0], "")]
-    if config["systematics"]:
-        if net == "voronoi":
-            out += [reading(rule, net, c, "face_cut") for c in cuts[1:]]
-        out.append(reading(rule, OTHER_NETWORK[net], cuts[0], "network"))
-        others = [r for r in config["alternative_rules"] if r != rule]
-        out += [reading(r, net, cuts[0], "rule") for r in others]
-        out += [
-            reading(r, OTHER_NETWORK[net], cuts[0], "rule_network")
-            for r in others
-            if r != "deterministic"
-        ]
-    return out
 
 
 def _state_point(summary: dict, where) -> dict:
@@ -176,101 +143,10 @@ def _state_point(summary: dict, where) -> dict:
     return {c: summary[c] for c in STATE_POINT_COLUMNS}
 
 
-def growth_options(cfg: dict) -> dict:
-    """Cluster-census keyword arguments of ``analysis.shannon`` from the `shannon` section."""
-    return dict(mark_seed=cfg["mark_seed"], blocks_per_side=cfg["blocks_per_side"])
-
-
-def estimator_options(cfg: dict) -> dict:
-    """``entropy_from_census`` keyword arguments from the validated `shannon` section."""
-    return dict(
-        bias_correction=cfg["bias_correction"],
-        window_start=cfg["window_n_min"],
-        ceiling_margin=cfg["ceiling_margin"],
-        max_class_fraction=cfg["max_class_fraction"],
-        s_estimator=cfg["s_estimator"],
-        s_n=cfg["s_n"],
-        s_window=tuple(cfg["s_window"]),
-        limit_n_min=cfg["limit_n_min"],
-        limit_increments=cfg["limit_increments"],
-        trend_sigma=cfg["trend_sigma"],
-    )
-
-
-def _one_reading(packing, pairs, rd, cfg, rng, alternative) -> core.ShannonResult:
-    n_values = np.arange(cfg["n_min"], cfg["n_max"] + 1)
-    m = cfg["m_systematics"] if alternative else cfg["m"]
-    if rd["rule"] == "random_point":
-        census = core.census_random_point(
-            pairs,
-            packing.positions,
-            packing.box_length,
-            n_values,
-            m,
-            rng,
-            **growth_options(cfg),
-        )
-    elif rd["rule"] == "grown":
-        census = core.census_grown(
-            pairs,
-            packing.positions,
-            packing.box_length,
-            n_values,
-            m,
-            rng,
-            boundary=cfg["boundary"],
-            **growth_options(cfg),
-        )
-    else:
-        seeds, weights = core.draw_seeds(packing.N, m, rng)
-        census = core.census_deterministic(
-            pairs,
-            packing.positions,
-            packing.box_length,
-            n_values,
-            seeds,
-            weights,
-            **growth_options(cfg),
-        )
-    kw = estimator_options(cfg)
-    res = core.entropy_from_census(census, **kw)
-    if alternative and cfg["s_estimator"] == "fixed" and res.n_hi is not None:
-        if res.n_hi < cfg["s_n"]:  # s_n unresolved in this reading: its largest resolved n
-            res = core.entropy_from_census(census, **{**kw, "s_n": res.n_hi})
-    return res
-
-
-def _s_n_used(res: core.ShannonResult, cfg: dict) -> float:
-    """The n whose increment is s (NaN without a window or for non-fixed estimators)."""
-    if cfg["s_estimator"] != "fixed" or res.n_hi is None or not np.isfinite(res.s):
-        return float("nan")
-    return float(min(cfg["s_n"], res.n_hi))
-
-
-def _limit_columns(res: core.ShannonResult, rd: dict, cfg: dict) -> dict:
-    """The ``LIMIT_COLUMNS`` of one reading."""
-    w = res.s_window_used
-    return dict(
-        s_window="" if w is None else f"{w[0]}-{w[1]}",
-        s_lo=res.s_lo,
-        s_lo_err=res.s_lo_err,
-        s_hi=res.s_hi,
-        s_hi_err=res.s_hi_err,
-        s_sys_lo=max(res.s - res.s_lo, 0.0) if np.isfinite(res.s_lo) else np.nan,
-        s_sys_hi=max(res.s_hi - res.s, 0.0) if np.isfinite(res.s_hi) else np.nan,
-        dH_slope=res.dH_slope,
-        dH_slope_err=res.dH_slope_err,
-        converged=bool(res.converged),
-        s_extrapolate=res.s_extrapolate,
-        s_extrapolate_err=res.s_extrapolate_err,
-        boundary=cfg["boundary"] if rd["rule"] == "grown" else "",
-    )
-
-
 def shannon(dump, contacts, summary, H, entropy, config: dict) -> None:
     """Step `shannon`: one packing's files -> ``H`` and ``entropy`` csv (module docstring).
 
-    config : the validated `shannon` section of the campaign config (schema defaults).
+    config : the validated `shannon` section of the campaign config, whole.
     """
     packing = read_packing_files(dump, contacts)
     state = read_json(summary)
@@ -278,88 +154,9 @@ def shannon(dump, contacts, summary, H, entropy, config: dict) -> None:
     if packing.N < config["n_max"]:
         raise ValueError(f"{dump}: N = {packing.N} particles < shannon.n_max = {config['n_max']}")
     tag = zlib.crc32(Path(dump).parent.name.encode())
-    vor_pairs, area_rel = voronoi_network(packing, 0.0)
-    h_rows, e_rows = [], []
-    for k, rd in enumerate(readings(config)):
-        if rd["network"] == "voronoi":
-            pairs = vor_pairs[area_rel >= rd["min_face_area"]]
-        else:
-            pairs = packing.contacts
-        pairs = as_simple_pairs(pairs, packing.N)
-        mean_degree = 2.0 * len(pairs) / packing.N
-        rng = np.random.default_rng([config["seed"], tag, k])
-        res = _one_reading(packing, pairs, rd, config, rng, alternative=k > 0)
-        log.info(
-            "%s: <k>=%.3f, classes=%s, s=%.4f +- %.4f, window=%s..%s %s",
-            rd["name"],
-            mean_degree,
-            res.classes.tolist(),
-            res.s,
-            res.s_err,
-            res.n_lo,
-            res.n_hi,
-            res.reason,
-        )
-        in_window = (
-            (res.n >= res.n_lo) & (res.n <= res.n_hi)
-            if res.n_lo is not None
-            else np.zeros(len(res.n), bool)
-        )
-        common = dict(
-            sp,
-            reading=rd["name"],
-            rule=rd["rule"],
-            network=rd["network"],
-            min_face_area=rd["min_face_area"],
-            factor=rd["factor"],
-            primary=k == 0,
-            in_s_sys=k > 0 and rd["factor"] in config["sys_factors"],
-            mean_degree=mean_degree,
-        )
-        for j in range(len(res.n)):
-            h_rows.append(
-                dict(
-                    common,
-                    n=int(res.n[j]),
-                    m=res.m,
-                    m_eff=int(res.m_eff[j]),
-                    classes=int(res.classes[j]),
-                    coverage=res.coverage[j],
-                    H=res.H[j],
-                    H_err=res.H_err[j],
-                    dH=res.dH[j],
-                    dH_err=res.dH_err[j],
-                    H_plugin=res.H_plugin[j],
-                    H_plugin_m=res.H_plugin_m[j],
-                    ln_m_eff=res.ceiling[j],
-                    in_window=bool(in_window[j]),
-                    n_samples=int(res.n_samples[j]),
-                )
-            )
-        e_rows.append(
-            dict(
-                common,
-                phi=state["phi"],
-                Z=state["Z"],
-                s=res.s,
-                s_err=res.s_err,
-                s_sys=np.nan,
-                n_window="" if res.n_lo is None else f"{res.n_lo}-{res.n_hi}",
-                n_lo=res.n_lo if res.n_lo is not None else np.nan,
-                n_hi=res.n_hi if res.n_hi is not None else np.nan,
-                m=res.m,
-                m_eff=int(res.m_eff.max()),
-                bias_correction=config["bias_correction"],
-                s_estimator=config["s_estimator"],
-                s_n_used=_s_n_used(res, config),
-                reason=res.reason,
-                **_limit_columns(res, rd, config),
-            )
-        )
-    alt = np.array([r["s"] for r in e_rows if r["in_s_sys"]], dtype=float)
-    alt = alt[np.isfinite(alt)]
-    if len(alt) and np.isfinite(e_rows[0]["s"]):
-        e_rows[0]["s_sys"] = float(np.max(np.abs(alt - e_rows[0]["s"])))
+    result = core.PackingShannon(core.ShannonSettings.from_config(config)).compute(packing, tag)
+    h_rows = [dict(sp, **row) for row in result.H_rows]
+    e_rows = [dict(sp, phi=state["phi"], Z=state["Z"], **row) for row in result.entropy_rows]
     provenance = dict(
         step="shannon",
         inputs=dict(dump=str(dump), contacts=str(contacts), summary=str(summary)),

@@ -10,8 +10,8 @@ b^3, b in {2, 3, 4, 6}, and s_err is the delete-one-block jackknife error on eac
 same s, only its error depends on b. Writes one row per packing and b:
 ``sp, phi, Z, N, b, s, s_err``, and ``summary`` of them as markdown.
 
-``estimator_options`` (the keyword arguments of ``entropy_from_census`` from the `shannon`
-config section) is the shannon step's; the rule script passes it in.
+``analysis.shannon.estimator_options`` gives the keyword arguments of ``entropy_from_census``
+from the `shannon` config section, as the shannon step uses them.
 """
 
 import json
@@ -46,7 +46,7 @@ def coarsen(census: core.Census, fine: int, b: int) -> core.Census:
     return replace(census, n_blocks=b**3, block_counts=out)
 
 
-def replica_rows(folder: Path, cfg: dict, estimator_options) -> list[dict]:
+def replica_rows(folder: Path, cfg: dict) -> list[dict]:
     """The rows of one packing folder, one per coarse grid b."""
     packing = read_packing_files(folder / "final.dump", folder / "contacts.dump")
     record = folder.parent.parent / "characterise" / folder.name / "characterise.json"
@@ -61,7 +61,7 @@ def replica_rows(folder: Path, cfg: dict, estimator_options) -> list[dict]:
     )  # fmt: skip
     rows = []
     for b in COARSE:
-        res = core.entropy_from_census(coarsen(census, FINE, b), **estimator_options(cfg))
+        res = core.entropy_from_census(coarsen(census, FINE, b), **core.estimator_options(cfg))
         rows.append(
             dict(
                 sp=folder.name,
@@ -100,10 +100,10 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def study_shannon_calibration(folders, cfg: dict, estimator_options, table, output) -> None:
+def study_shannon_calibration(folders, cfg: dict, table, output) -> None:
     """Rows of every packing folder in ``folders`` to ``table`` (csv), their ``summary`` to
     ``output`` (markdown); cfg: the validated `shannon` section."""
-    rows = [r for f in folders for r in replica_rows(Path(f), cfg, estimator_options)]
+    rows = [r for f in folders for r in replica_rows(Path(f), cfg)]
     df = pd.DataFrame(rows)
     atomic_write_csv(df, table)
     if df.groupby("b").size().min() >= 3:
