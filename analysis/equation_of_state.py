@@ -108,15 +108,14 @@ import numpy as np
 
 import analysis
 from analysis import eos
-from analysis.tables import STATE_POINT_COLUMNS
+from analysis.tables import EQUATION_OF_STATE, STATE_POINT_COLUMNS
 
 log = logging.getLogger(__name__)
 
 FLUCTUATION_COLUMNS = [*STATE_POINT_COLUMNS, "phi", "Z", "sigma2", "sigma2_err"]
 RLP_COLUMNS = ["mu", "phi_rlp", "method"]
-EOS_COLUMNS = ["mu", "Z", "phi", "X", "X_err", "X_sys", "s", "s_err", "s_sys", "X_form",
-               "s_form", "X_gas", "s_gas", "extrapolated", "phi_rlp", "phi_rlp_source",
-               "phi_rcp", "phi_rcp_source"]  # fmt: skip
+#: The table's columns, declared (with units and descriptions) in ``analysis.tables``.
+EOS_COLUMNS = EQUATION_OF_STATE.names()
 #: fit_status values of a packing whose window fit is extensive ("ok" is the older name).
 EXTENSIVE_STATUSES = ("extensive", "ok")
 RCP_STATE = "rcp_state"
@@ -623,7 +622,7 @@ class EquationOfState:
         provenance = {
             "step": "equation_of_state",
             "analysis_version": analysis.__version__,
-            "units": {"X": "V_g / lambda", "s": "lambda", "sigma2": "V_g^2 per particle"},
+            "units": {**EQUATION_OF_STATE.units(), "sigma2": "V_g^2 per particle"},
             "equations": {
                 "compactivity": "1/X = int_{phi_RLP}^{phi} dphi' / (phi'^2 sigma2(phi'))  (Eq. 1)",
                 "entropy": "s - s(phi_RCP) = int_{phi}^{phi_RCP} dphi' / (X(phi') phi'^2)  (Eq. 2)",

@@ -348,6 +348,19 @@ def atomic_write_csv(
             atomic_write_json(prov, provenance_path(path), checksum=False)
 
 
+def write_table(df: pd.DataFrame, path, name: str, provenance: Mapping[str, Any] | None = None):
+    """Write a table of ``results/tables/`` (``atomic_write_csv``) after checking its columns
+    against the declaration ``analysis.tables.TABLES[name]`` (a missing or undeclared column
+    is an error naming the table and the column); the provenance's ``units`` are the
+    declaration's."""
+    from analysis.tables import TABLES
+
+    table = TABLES[name]
+    table.check(df.columns)
+    prov = {**(provenance or {}), "units": table.units(), "columns": "analysis/tables.py"}
+    atomic_write_csv(df, path, prov)
+
+
 def provenance_path(path) -> Path:
     path = Path(path)
     return path.with_name(path.name + ".provenance.json")

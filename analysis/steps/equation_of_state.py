@@ -19,7 +19,7 @@ from analysis.equation_of_state import (
     NothingToIntegrate,
     require_columns,
 )
-from analysis.io import atomic_savefig, atomic_write_csv, provenance_path
+from analysis.io import atomic_savefig, provenance_path, write_table
 from analysis.steps.s_rcp import read_s_rcp
 
 log = logging.getLogger(__name__)
@@ -51,7 +51,7 @@ def equation_of_state(fluctuations, s_rcp, table, provenance, *, settings, rlp=N
         prov = {"step": "equation_of_state", "empty_reason": str(err),
                 "config": settings.as_dict()}  # fmt: skip
     prov["inputs"] = {"fluctuations": str(fluctuations), "s_rcp": str(s_rcp), "rlp": rlp}
-    atomic_write_csv(eos_df, table, prov)
+    write_table(eos_df, table, "equation_of_state", prov)
     log.info("wrote %s (%d rows, %d lines)", table, len(eos_df), eos_df["mu"].nunique())
 
 

@@ -35,6 +35,7 @@ from analysis.io import (
     read_json,
     read_packing_files,
     versions,
+    write_table,
 )
 
 log = logging.getLogger(__name__)
@@ -162,13 +163,11 @@ def fluctuation_tables(clusters, records, fluctuations, density, config: dict) -
     fluct = fluct.reindex(columns=[*cols, *PER_N_COLUMNS])
     prov = {
         "inputs": [str(p) for p in records],
-        "units": "W in V_g; sigma2 = var(W_n)/n in V_g^2 per particle",
         "cluster_rule": fl.CLUSTER_RULE,
-        "columns": "see analysis.steps.fluctuations.DENSITY_COLUMNS",
         "config": dict(config),
     }
-    atomic_write_csv(fluct, fluctuations, provenance=prov)
-    atomic_write_csv(table, density, provenance=prov)
+    write_table(fluct, fluctuations, "fluctuations", prov)
+    write_table(table, density, "fluctuation_density", prov)
 
 
 def fig1b(density, fluctuations, eos_provenance, figure, color_by: str, max_curves: int) -> None:

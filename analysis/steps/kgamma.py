@@ -23,7 +23,7 @@ import pandas as pd
 
 from analysis import kgamma as kg
 from analysis.fluctuations import seed_blocks
-from analysis.io import STATE_POINT_COLUMNS, atomic_write_csv, read_json, read_packing_files
+from analysis.io import STATE_POINT_COLUMNS, read_json, read_packing_files, write_table
 from analysis.voronoi import voronoi_volumes
 
 log = logging.getLogger(__name__)
@@ -92,14 +92,13 @@ def kgamma(dumps, summaries, table, histograms, config: dict) -> None:
     cols = [*STATE_POINT_COLUMNS, "sp", *TABLE_COLUMNS]
     prov = {
         "inputs": [str(p) for p in dumps],
-        "units": "volumes in d^3 (d: mean diameter)",
         "method": "maximum likelihood (scipy.stats.gamma.fit), jackknife over spatial blocks",
         "config": dict(config),
     }
-    atomic_write_csv(pd.DataFrame(rows, columns=cols), table, provenance=prov)
+    write_table(pd.DataFrame(rows, columns=cols), table, "kgamma", prov)
     hist_df = pd.concat(hists, ignore_index=True) if hists else pd.DataFrame()
-    atomic_write_csv(hist_df.reindex(columns=["sp", "phi", "x", "density"]), histograms,
-                     provenance=prov)  # fmt: skip
+    write_table(hist_df.reindex(columns=["sp", "phi", "x", "density"]), histograms,
+                "kgamma_histograms", prov)  # fmt: skip
 
 
 def kgamma_figure(table, histograms, figure) -> None:

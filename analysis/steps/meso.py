@@ -16,7 +16,7 @@ import pandas as pd
 
 import analysis
 from analysis import meso as core
-from analysis.io import atomic_savefig, atomic_write_csv
+from analysis.io import atomic_savefig, write_table
 
 log = logging.getLogger(__name__)
 
@@ -88,7 +88,7 @@ def meso(table, *, Z, h_z, X_min, X_max, n_X, normalisation) -> None:
     table : output path. The keyword arguments are the ``meso`` config section.
     """
     df, prov = compute_meso_table(Z, h_z, X_min, X_max, n_X, normalisation)
-    atomic_write_csv(df, table, prov)
+    write_table(df, table, "meso", prov)
     log.info(
         "wrote %s (%d rows); s_meso = 0 at phi_RCP - phi = %.3g (X* = %.3g)",
         table, len(df), prov["zero_crossing_leading_order"]["phi_rcp_minus_phi_star"],

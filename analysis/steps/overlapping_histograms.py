@@ -49,7 +49,7 @@ import numpy as np
 import pandas as pd
 
 from analysis import histograms as oh
-from analysis.io import STATE_POINT_COLUMNS, atomic_savefig, atomic_write_csv, read_json
+from analysis.io import STATE_POINT_COLUMNS, atomic_savefig, read_json, write_table
 
 log = logging.getLogger(__name__)
 
@@ -213,11 +213,10 @@ def overlapping_histograms(histograms, kgamma, equation_of_state, eos_provenance
         pd.read_csv(fluctuation_density) if fluctuation_density is not None else None,
         v_min=v_min, min_count=min_count, z_max=z_max,
     )  # fmt: skip
-    atomic_write_csv(out, table, {
+    write_table(out, table, "overlapping_histograms", {
         "step": "overlapping_histograms",
         "inputs": {"histograms": str(histograms), "kgamma": str(kgamma),
                    "equation_of_state": str(equation_of_state)},
-        "units": "Delta(1/X) in 1/V_g (lambda = 1)",
         "config": {"v_min": v_min, "min_count": min_count, "z_max": z_max},
         "agreement": summary,
     })  # fmt: skip

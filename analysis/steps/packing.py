@@ -61,6 +61,7 @@ from analysis.io import (
     sha256_file,
     versions,
     write_stamp,
+    write_table,
 )
 from analysis.steps.homogeneity import HOMOGENEITY_COLUMNS, gas_structure
 
@@ -789,10 +790,11 @@ def packings_table(records, table, homogeneity=(), jamming_point=(), homogeneity
         )
     else:
         df["homogeneous"] = float("nan")
-    atomic_write_csv(
+    write_table(
         df,
         table,
-        provenance={
+        "packings",
+        {
             "versions": versions(),
             "records": [str(f) for f in records],
             "homogeneity": [str(f) for f in homogeneity],

@@ -55,7 +55,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis.io import atomic_savefig, atomic_write_csv, provenance_path, read_json
+from analysis.io import atomic_savefig, provenance_path, read_json, write_table
 
 log = logging.getLogger(__name__)
 
@@ -568,9 +568,10 @@ def paper_comparison(packings, equation_of_state, s_rcp, meso, rlp, table, *,
     inputs = dict(packings=packings, equation_of_state=equation_of_state, s_rcp=s_rcp,
                   meso=meso, rlp=rlp, fluctuation_density=fluctuation_density,
                   overlapping_histograms=overlapping_histograms)  # fmt: skip
-    atomic_write_csv(
+    write_table(
         df,
         table,
+        "paper_comparison",
         {
             "step": "paper_comparison",
             "inputs": {k: v and str(v) for k, v in inputs.items()},

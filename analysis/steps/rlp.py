@@ -28,7 +28,7 @@ import logging
 import numpy as np
 import pandas as pd
 
-from analysis.io import atomic_savefig, atomic_write_csv
+from analysis.io import atomic_savefig, write_table
 from analysis.rlp import rlp_limit
 
 log = logging.getLogger(__name__)
@@ -103,9 +103,10 @@ def rlp(packings, table, figure, *, min_points, sigma, n_free) -> None:
 
     pk = pd.read_csv(packings)
     df = rlp_table(pk, min_points=min_points, sigma=sigma, n_free=n_free)
-    atomic_write_csv(
+    write_table(
         df,
         table,
+        "rlp",
         {
             "step": "rlp",
             "inputs": {"packings": str(packings)},

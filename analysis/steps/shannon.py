@@ -60,6 +60,7 @@ from analysis.io import (
     atomic_write_csv,
     read_json,
     read_packing_files,
+    write_table,
 )
 
 log = logging.getLogger(__name__)
@@ -222,10 +223,10 @@ def shannon_tables(
     provenance = dict(
         step="shannon_tables", inputs=[str(p) for p in [*H, *entropy]], config=config or {}
     )
-    atomic_write_csv(primary_H.reset_index(drop=True), shannon, provenance)
-    atomic_write_csv(Hdf.reset_index(drop=True), shannon_readings, provenance)
-    atomic_write_csv(primary_E.reset_index(drop=True), shannon_entropy, provenance)
-    atomic_write_csv(E.reset_index(drop=True), shannon_thresholds, provenance)
+    write_table(primary_H.reset_index(drop=True), shannon, "shannon", provenance)
+    write_table(Hdf.reset_index(drop=True), shannon_readings, "shannon_readings", provenance)
+    write_table(primary_E.reset_index(drop=True), shannon_entropy, "shannon_entropy", provenance)
+    write_table(E.reset_index(drop=True), shannon_thresholds, "shannon_thresholds", provenance)
     for _, row in primary_E[primary_E["primary"].astype(bool)].iterrows():
         log.info(
             "mu=%s Gamma=%s phi_i=%s N=%s seed=%s: phi=%.4f Z=%.3f s=%.4f +- %.4f (sys %.3f, "

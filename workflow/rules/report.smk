@@ -1,7 +1,10 @@
 # The composite Figure 1 and the comparison of our numbers with the paper's.
 #
 # Both read the tables of every stage from <results_dir>/tables/ and s(phi_RCP) from
-# s_rcp.json (rule s_rcp).
+# s_rcp.json (rule s_rcp). Rule column_reference writes docs/columns.md from the table
+# declarations (analysis/tables.py).
+
+from analysis.tables import TABLES
 
 REPORT_TABLES = {
     name: f"{RESULTS}/tables/{name}.csv"
@@ -67,3 +70,22 @@ rule paper_comparison:
         plateau_max=config["equation_of_state"]["plateau_max"],
     script:
         "../scripts/paper_comparison.py"
+
+
+rule column_reference:
+    """docs/columns.md and the column lists of the table captions (workflow/report/), from
+    the table declarations of analysis/tables.py. Not part of rule all: run it from the
+    repository after editing a declaration (tests/test_report.py checks that the committed
+    files are what it writes)."""
+    input:
+        declarations=workflow.source_path("../../analysis/tables.py"),
+    output:
+        columns="docs/columns.md",
+        captions=[f"workflow/report/{t.name}.rst" for t in TABLES.values() if t.report],
+    log:
+        f"{RESULTS}/logs/column_reference.log",
+    localrule: True
+    conda:
+        "../envs/jammed.yaml"
+    script:
+        "../scripts/column_reference.py"
