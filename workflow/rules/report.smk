@@ -4,6 +4,7 @@
 # s_rcp.json (rule s_rcp). Rule column_reference writes docs/columns.md from the table
 # declarations (analysis/tables.py).
 
+import analysis.tables
 from analysis.tables import TABLES
 
 REPORT_TABLES = {
@@ -78,7 +79,7 @@ rule column_reference:
     repository after editing a declaration (tests/test_report.py checks that the committed
     files are what it writes)."""
     input:
-        declarations=workflow.source_path("../../analysis/tables.py"),
+        declarations=analysis.tables.__file__,
     output:
         columns="docs/columns.md",
         captions=[f"workflow/report/{t.name}.rst" for t in TABLES.values() if t.report],
