@@ -47,8 +47,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.packing import Packing
-
-STATE_POINT_COLUMNS = ["mu", "Gamma", "phi_i", "N", "seed"]
+from analysis.tables import STATE_POINT_COLUMNS  # noqa: F401 (re-exported)
 
 
 class DumpFormatError(ValueError):
@@ -347,6 +346,19 @@ def atomic_write_csv(
         if sidecar:
             prov = {**(provenance or {}), "versions": versions()}
             atomic_write_json(prov, provenance_path(path), checksum=False)
+
+
+def write_table(df: pd.DataFrame, path, name: str, provenance: Mapping[str, Any] | None = None):
+    """Write a table of ``results/tables/`` (``atomic_write_csv``) after checking its columns
+    against the declaration ``analysis.tables.TABLES[name]`` (a missing or undeclared column
+    is an error naming the table and the column); the provenance's ``units`` are the
+    declaration's."""
+    from analysis.tables import TABLES
+
+    table = TABLES[name]
+    table.check(df.columns)
+    prov = {**(provenance or {}), "units": table.units(), "columns": "analysis/tables.py"}
+    atomic_write_csv(df, path, prov)
 
 
 def provenance_path(path) -> Path:
