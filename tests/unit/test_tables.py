@@ -12,7 +12,7 @@ import pytest
 from analysis.io import provenance_path, write_table
 from analysis.tables import EQUATION_OF_STATE, TABLES, Column, column_reference
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_a_missing_or_undeclared_column_names_the_table_and_the_column(tmp_path):
