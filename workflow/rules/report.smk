@@ -76,7 +76,7 @@ rule paper_comparison:
 rule column_reference:
     """docs/columns.md and the column lists of the table captions (workflow/report/), from
     the table declarations of analysis/tables.py. Not part of rule all: run it from the
-    repository after editing a declaration (tests/test_report.py checks that the committed
+    repository after editing a declaration (tests/unit/test_tables.py checks that the committed
     files are what it writes)."""
     input:
         declarations=analysis.tables.__file__,
