@@ -69,6 +69,16 @@ Integration limits
   d(1/X)/dphi = 1/(phi^2 sigma2): X -> 0 at a finite phi_RCP (the paper) needs sigma2 -> 0
   there, which is the test.
 
+Homogeneity, and which phi
+--------------------------
+With packings.csv given, its ``homogeneous`` judgement (``analysis.fluctuations.homogeneous``:
+the plateau no more than ``homogeneity_sigma`` errors above that of an exactly extensive
+packing in the same box) decides, by ``heterogeneous``, whether a heterogeneous packing is
+left out of the EOS, fits and phi ranges alike (``exclude``), or kept (``keep``). Either way
+the EOS is made the other way too, and the change is ``X_hom``, ``s_hom``. The phi of every
+row is the packings' phi at their jammed pressure, where sigma2 is measured, not phi_J
+(provenance ``phi_used``; ``phi_minus_phi_J`` gives the gap per line).
+
 The gas
 -------
 sigma2 depends on the gas the packings were compressed from (phi_i), not on (phi, Z) alone.
@@ -105,6 +115,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 import numpy as np
+from scipy import interpolate
 
 import analysis
 from analysis import eos
@@ -123,6 +134,17 @@ RCP_STATE = "rcp_state"
 GAS_COLUMN = "phi_i"
 PHI_RLP_MODES = ("lowest", "theory", "extrapolated")
 PHI_RCP_SOURCES = ("value", "mu0")
+HETEROGENEOUS_RULES = ("exclude", "keep")
+#: The columns of packings.csv the homogeneity rule and the phi statement read.
+PACKING_COLUMNS = [*STATE_POINT_COLUMNS, "homogeneous", "phi_J"]
+#: The columns the homogeneity systematic adds to each row (not made by ``_compute``).
+HOM_COLUMNS = ("X_hom", "s_hom")
+#: Which phi the equation of state uses, stated in its provenance.
+PHI_USED = (
+    "phi: each packing's volume fraction at its jammed pressure (p* ~ 1e-7-1e-6), the "
+    "configuration whose Voronoi volumes give sigma2; not phi_J, its p -> 0 limit "
+    "(rule jamming_point), which lies below it by phi_minus_phi_J (per line, below)"
+)
 
 
 @dataclass(frozen=True)
@@ -141,11 +163,13 @@ class EOSSettings:
     n_boot: int
     seed: int
     plateau_max: float
+    heterogeneous: str
     collapse_alpha: float
 
     def __post_init__(self):
         for key, allowed in (("sigma2_model", eos.SIGMA2_MODELS), ("phi_rlp", PHI_RLP_MODES),
-                             ("phi_rcp_source", PHI_RCP_SOURCES)):  # fmt: skip
+                             ("phi_rcp_source", PHI_RCP_SOURCES),
+                             ("heterogeneous", HETEROGENEOUS_RULES)):  # fmt: skip
             if getattr(self, key) not in allowed:
                 raise ValueError(
                     f"equation_of_state.{key} = {getattr(self, key)!r}: not one of {allowed}"
@@ -441,6 +465,76 @@ def _integrate(lines, grids, phi, s2, s2e, line, cfg, phi_rcps, rng=None):
 
 
 # --------------------------------------------------------------------------- the class
+def _judge_packings(cols, packings, name) -> dict[str, np.ndarray]:
+    """packings.csv's ``homogeneous`` and ``phi_J`` for each fluctuation row, matched on the
+    state-point columns (NaN for a row packings.csv lacks, or when it is not given)."""
+    n = len(cols["phi"])
+    out = {"homogeneous": np.full(n, np.nan), "phi_J": np.full(n, np.nan)}
+    if packings is None:
+        return out
+    require_columns(packings, PACKING_COLUMNS, name)
+    pk = _columns(packings)
+
+    def key(table, i):
+        return tuple(str(_native(table[c][i])) for c in STATE_POINT_COLUMNS)
+
+    where = {key(pk, i): i for i in range(len(pk["phi_J"]))}
+    for r in range(n):
+        i = where.get(key(cols, r))
+        if i is not None:
+            out["homogeneous"][r] = float(pk["homogeneous"][i])
+            out["phi_J"][r] = float(pk["phi_J"][i])
+    return out
+
+
+def _hom_systematic(table, other, any_het: bool) -> dict[str, np.ndarray]:
+    """X_hom, s_hom of ``table``'s rows against ``other`` (the EOS the other way round),
+    interpolated in phi within each line; 0 (X finite) when no packing is heterogeneous."""
+    X = np.asarray(table["X"], dtype=float)
+    s = np.asarray(table["s"], dtype=float)
+    if not any_het:
+        return {"X_hom": np.where(np.isfinite(X), 0.0, np.nan), "s_hom": np.zeros(s.size)}
+    x_hom, s_hom = np.full(X.size, np.nan), np.full(s.size, np.nan)
+    if other is None:
+        return {"X_hom": x_hom, "s_hom": s_hom}
+    mu = np.asarray(table["mu"], dtype=float)
+    phi = np.asarray(table["phi"], dtype=float)
+    o_mu = np.asarray(other["mu"], dtype=float)
+    for m in np.unique(mu):
+        rows, o = np.flatnonzero(mu == m), np.flatnonzero(o_mu == m)
+        if not o.size:
+            continue
+        o_phi, order = np.unique(np.asarray(other["phi"], dtype=float)[o], return_index=True)
+        inside = (phi[rows] >= o_phi[0] - 1e-12) & (phi[rows] <= o_phi[-1] + 1e-12)
+        r = rows[inside]
+        if o_phi.size == 1:  # a single-row line (the RCP point): compared where phi agrees
+            s_hom[r] = np.abs(s[r] - np.asarray(other["s"], dtype=float)[o][order[0]])
+            continue
+        # 1/X and s are monotone and smooth in phi (1/X through phi_RLP, where it is 0):
+        # a monotone cubic (PCHIP) between the other table's grid nodes
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv_o = 1.0 / np.asarray(other["X"], dtype=float)[o][order]
+            x_o = 1.0 / interpolate.PchipInterpolator(o_phi, inv_o)(phi[r])
+            x_hom[r] = np.abs(X[r] - x_o)
+        s_o = interpolate.PchipInterpolator(o_phi, np.asarray(other["s"], dtype=float)[o][order])
+        s_hom[r] = np.abs(s[r] - s_o(phi[r]))
+    return {"X_hom": x_hom, "s_hom": s_hom}
+
+
+def _phi_minus_phi_j(cols, judged, used) -> list[dict]:
+    """Per line, the mean and the largest phi - phi_J of the packings used (NaN phi_J
+    skipped): how far the EOS's phi sits above the jamming point."""
+    mu = cols["mu"].astype(float)
+    gap = cols["phi"].astype(float) - judged["phi_J"][used]
+    out = []
+    for m in np.unique(mu):
+        g = gap[(mu == m) & np.isfinite(gap)]
+        out.append({"mu": float(m), "n": int(g.size),
+                    "mean": float(g.mean()) if g.size else None,
+                    "max": float(g.max()) if g.size else None})  # fmt: skip
+    return out
+
+
 class EquationOfState:
     """X(phi) and s(phi) per Z(mu) line from per-packing fluctuation densities.
 
@@ -457,21 +551,69 @@ class EquationOfState:
         s_rcp: Mapping[str, Any],
         rlp: Mapping[str, Any] | None = None,
         *,
-        names=("fluctuation_density.csv", "rlp.csv"),
+        packings: Mapping[str, Any] | None = None,
+        names=("fluctuation_density.csv", "rlp.csv", "packings.csv"),
     ) -> EOSResult:
         """fluctuations: the fluctuation_density columns; s_rcp: the ``s_rcp.json`` record;
-        rlp: the rlp columns (needed when phi_rlp is ``extrapolated``); names: how the two
+        rlp: the rlp columns (needed when phi_rlp is ``extrapolated``); packings: the
+        packings.csv columns ``PACKING_COLUMNS`` (its ``homogeneous`` judgement and phi_J;
+        without it no packing is judged, and the provenance says so); names: how the
         tables are named in errors. Raises ``NothingToIntegrate`` when no packing has a
-        finite positive density."""
+        finite positive density.
+
+        The homogeneity rule (``heterogeneous``): the EOS of the packings it keeps, and
+        ``X_hom``, ``s_hom`` = |X - X'|, |s - s'| against the EOS X', s' made the other
+        way (heterogeneous packings kept instead of left out, or the reverse), X', s'
+        interpolated in phi onto this table's rows of the same line (NaN where that line
+        has no EOS the other way, or outside its phi range); 0 where no packing is
+        heterogeneous."""
+        st = self.settings
+        require_columns(fluctuations, FLUCTUATION_COLUMNS, names[0])
+        cols = _columns(fluctuations)
+        judged = _judge_packings(cols, packings, names[2])
+        het = judged["homogeneous"] == 0.0
+        keep = het if st.heterogeneous == "keep" else np.zeros_like(het)
+        main = {k: v[~het | keep] for k, v in cols.items()}
+        result = self._compute(main, s_rcp, rlp, names)
+        other = None
+        if het.any():
+            alt = {k: v[~het] for k, v in cols.items()} if st.heterogeneous == "keep" else cols
+            try:
+                other = self._compute(alt, s_rcp, rlp, names)
+            except NothingToIntegrate as err:
+                log.warning("no EOS the other way round for X_hom: %s", err)
+        table = {**result.table, **_hom_systematic(result.table, other.table if other else None,
+                                                   bool(het.any()))}  # fmt: skip
+        result = EOSResult({c: table[c] for c in EOS_COLUMNS}, result.provenance)
+        hom_ids = [{c: _native(cols[c][i]) for c in STATE_POINT_COLUMNS}
+                   for i in np.flatnonzero(het)]  # fmt: skip
+        result.provenance["homogeneity"] = {
+            "rule": (
+                "packings.csv homogeneous (analysis.fluctuations.homogeneous): plateau <= "
+                "plateau_reference(N) + homogeneity_sigma * plateau_err"
+            ),
+            "heterogeneous": st.heterogeneous,
+            "judged": packings is not None,
+            "heterogeneous_packings": hom_ids,
+            "not_judged": int(np.isnan(judged["homogeneous"]).sum()),
+            "systematic": "X_hom, s_hom: |change| against the EOS made the other way",
+        }
+        result.provenance["phi_used"] = PHI_USED
+        result.provenance["phi_minus_phi_J"] = _phi_minus_phi_j(main, judged, ~het | keep)
+        if hom_ids:
+            log.info("%d heterogeneous packing(s) %s: %s", len(hom_ids),
+                     "kept" if st.heterogeneous == "keep" else "left out", hom_ids)  # fmt: skip
+        return result
+
+    def _compute(self, cols, s_rcp, rlp, names) -> EOSResult:
+        """The equation of state of the packings in ``cols`` (column arrays)."""
         st = self.settings
         cfg = st.as_dict()
-        require_columns(fluctuations, FLUCTUATION_COLUMNS, names[0])
         if st.phi_rlp == "extrapolated":
             if rlp is None:
                 raise ValueError("phi_rlp is 'extrapolated' but no rlp table was given")
             require_columns(rlp, RLP_COLUMNS, names[1])
             rlp = _columns(rlp)
-        cols = _columns(fluctuations)
         finite = np.isfinite(cols["phi"].astype(float))
         cols = {k: v[finite] for k, v in cols.items()}
         phi_all = cols["phi"].astype(float)
@@ -617,7 +759,8 @@ class EquationOfState:
             for k in ("phi_rlp_source", "phi_rcp_source"):
                 block[k] = np.full(n, info[k], dtype=object)
             parts.append(block)
-        table = {c: np.concatenate([p[c] for p in parts]) for c in EOS_COLUMNS}
+        table = {c: np.concatenate([p[c] for p in parts]) for c in EOS_COLUMNS
+                 if c not in HOM_COLUMNS}  # fmt: skip
 
         provenance = {
             "step": "equation_of_state",

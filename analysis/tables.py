@@ -383,6 +383,12 @@ EQUATION_OF_STATE = Table(
         ("s_form", "lambda", "as X_form, for s"),
         ("X_gas", "V_g/lambda", "largest change over the EOS of each gas (phi_i)"),
         ("s_gas", "lambda", "as X_gas, for s"),
+        (
+            "X_hom",
+            "V_g/lambda",
+            "change when the heterogeneous packings are kept instead of left out (or the reverse)",
+        ),
+        ("s_hom", "lambda", "as X_hom, for s"),
         ("extrapolated", "", "phi outside the phi range of the line's fitted packings"),
         ("phi_rlp", "", "lower limit phi_RLP of Eq. (1)"),
         ("phi_rlp_source", "", "lowest, theory or extrapolated (rlp.csv)"),

@@ -709,3 +709,57 @@ def test_dict_of_arrays_and_dataframe_give_the_same_table():
     b = EquationOfState(settings).compute({c: flu[c].to_numpy() for c in flu}, s_rcp_record())
     assert list(a.table) == EOS_COLUMNS
     pd.testing.assert_frame_equal(pd.DataFrame(a.table), pd.DataFrame(b.table))
+
+
+def _judged(flu, heterogeneous_rows=(), gap=3e-4):
+    """packings.csv columns for a fluctuation table: homogeneous = 0 on the given rows, and
+    phi_J = phi - gap."""
+    pk = flu[["mu", "Gamma", "phi_i", "N", "seed"]].copy()
+    pk["homogeneous"] = 1.0
+    pk.loc[list(heterogeneous_rows), "homogeneous"] = 0.0
+    pk["phi_J"] = flu["phi"] - gap
+    return pk
+
+
+@pytest.mark.parametrize("rule", ["exclude", "keep"])
+def test_heterogeneous_packing_is_left_out_or_kept_and_the_other_way_is_the_systematic(rule):
+    """The loosest packing of the mu = 1 line judged heterogeneous: `exclude` starts the line
+    at the next packing (phi_RLP moves up), `keep` at it; either way X_hom is the exact
+    difference of the two compactivities, and the other lines, fitted exactly either way,
+    do not move."""
+    flu = synthetic_table(LINES, exp_sigma2())
+    loosest = flu.loc[flu["mu"] == 1.0, "phi"].idxmin()
+    settings = EOSSettings.from_config({**DEFAULTS, "phi_rcp_source": "value", "n_boot": 0,
+                                        "heterogeneous": rule})  # fmt: skip
+    res = EquationOfState(settings).compute(flu, s_rcp_record(), None,
+                                            packings=_judged(flu, [loosest]))  # fmt: skip
+    table, prov = pd.DataFrame(res.table), res.provenance
+    phis = np.linspace(0.57, 0.63, 8)
+    rows = table[table["mu"] == 1.0]
+    start, other = (phis[1], phis[0]) if rule == "exclude" else (phis[0], phis[1])
+    np.testing.assert_allclose(rows["phi_rlp"], start)
+    inner = rows[rows["phi"] > phis[1] + 1e-9]
+    x_this = 1.0 / eos.inverse_compactivity_quad(inner["phi"], exp_sigma2(), start)
+    x_other = 1.0 / eos.inverse_compactivity_quad(inner["phi"], exp_sigma2(), other)
+    np.testing.assert_allclose(inner["X"], x_this, rtol=1e-5)
+    np.testing.assert_allclose(inner["X_hom"], np.abs(x_this - x_other), rtol=1e-3)
+    assert (inner["X_hom"] > 0).all() and np.isfinite(inner["s_hom"]).all()
+    for mu in (np.inf, 0.1):
+        line = table[(table["mu"] == mu) & np.isfinite(table["X"])]
+        np.testing.assert_allclose(line["X_hom"], 0.0, atol=1e-9 * line["X"].max())
+    hom = prov["homogeneity"]
+    assert hom["judged"] and hom["heterogeneous"] == rule
+    assert len(hom["heterogeneous_packings"]) == 1
+    assert hom["heterogeneous_packings"][0]["mu"] == 1.0
+    assert "not phi_J" in prov["phi_used"]
+    gaps = {g["mu"]: g["mean"] for g in prov["phi_minus_phi_J"]}
+    assert gaps[1.0] == pytest.approx(3e-4) and gaps[np.inf] == pytest.approx(3e-4)
+
+
+def test_without_packings_nothing_is_judged_and_the_homogeneity_systematic_is_zero():
+    flu = synthetic_table(LINES, exp_sigma2())
+    table, prov = run(flu, n_boot=0)
+    finite = np.isfinite(table["X"])
+    assert (table.loc[finite, "X_hom"] == 0).all() and (table["s_hom"] == 0).all()
+    assert not prov["homogeneity"]["judged"]
+    assert prov["homogeneity"]["not_judged"] == len(flu)

@@ -19,17 +19,19 @@ from analysis.equation_of_state import (
     NothingToIntegrate,
     require_columns,
 )
-from analysis.io import atomic_savefig, provenance_path, write_table
+from analysis.io import atomic_savefig, provenance_path, read_table, write_table
 from analysis.steps.s_rcp import read_s_rcp
 
 log = logging.getLogger(__name__)
 
 
-def equation_of_state(fluctuations, s_rcp, table, provenance, *, settings, rlp=None) -> None:
-    """Step ``equation_of_state``: read the fluctuation table, s_rcp.json (and rlp.csv), write
-    ``equation_of_state.csv`` and its provenance JSON.
+def equation_of_state(fluctuations, s_rcp, table, provenance, *, settings, rlp=None,
+                      packings=None) -> None:  # fmt: skip
+    """Step ``equation_of_state``: read the fluctuation table, s_rcp.json, packings.csv (and
+    rlp.csv), write ``equation_of_state.csv`` and its provenance JSON.
 
-    fluctuations, s_rcp, rlp : input paths (rlp only with phi_rlp = extrapolated);
+    fluctuations, s_rcp, rlp, packings : input paths (rlp only with phi_rlp = extrapolated;
+        packings for the homogeneity rule and phi_J, none: no packing judged);
     table, provenance : output paths (provenance is the JSON beside the table);
     settings : the ``equation_of_state`` config section, whole (``EOSSettings.from_config``).
     """
@@ -38,10 +40,12 @@ def equation_of_state(fluctuations, s_rcp, table, provenance, *, settings, rlp=N
     settings = EOSSettings.from_config(settings)
     flu = pd.read_csv(fluctuations)
     rlp_df = pd.read_csv(rlp) if rlp is not None else None
+    packings_df = read_table(packings) if packings is not None else None
     try:
         result = EquationOfState(settings).compute(
-            flu, read_s_rcp(s_rcp), rlp_df, names=(str(fluctuations), str(rlp))
-        )
+            flu, read_s_rcp(s_rcp), rlp_df, packings=packings_df,
+            names=(str(fluctuations), str(rlp), str(packings)),
+        )  # fmt: skip
         eos_df, prov = pd.DataFrame(result.table), result.provenance
     except NothingToIntegrate as err:
         # A campaign whose packings are too small for an extensive regime still completes:
@@ -50,7 +54,8 @@ def equation_of_state(fluctuations, s_rcp, table, provenance, *, settings, rlp=N
         eos_df = pd.DataFrame(columns=EOS_COLUMNS)
         prov = {"step": "equation_of_state", "empty_reason": str(err),
                 "config": settings.as_dict()}  # fmt: skip
-    prov["inputs"] = {"fluctuations": str(fluctuations), "s_rcp": str(s_rcp), "rlp": rlp}
+    prov["inputs"] = {"fluctuations": str(fluctuations), "s_rcp": str(s_rcp), "rlp": rlp,
+                      "packings": None if packings is None else str(packings)}  # fmt: skip
     write_table(eos_df, table, "equation_of_state", prov)
     log.info("wrote %s (%d rows, %d lines)", table, len(eos_df), eos_df["mu"].nunique())
 

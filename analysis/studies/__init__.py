@@ -41,6 +41,9 @@ def equation_of_state_frame(fluctuation_density, s_rcp, rlp=None, /, **config):
     """The equation of state of rule equation_of_state (``analysis.equation_of_state``) on a
     campaign's tables: config holds the ``equation_of_state`` keys (the section, or the
     ``config`` of a table's provenance). Returns (the table as a DataFrame, provenance)."""
+    # No packings table is passed, so no packing is judged and the homogeneity rule has no
+    # effect; records older than the rule lack its key.
+    config = {"heterogeneous": "keep", **config}
     result = EquationOfState(EOSSettings.from_config(config)).compute(
         fluctuation_density, s_rcp, rlp
     )

@@ -13,6 +13,8 @@ if EOS_CONFIG["s_rcp_source"] == "shannon":
 EOS_INPUT = {
     "fluctuations": f"{RESULTS}/tables/fluctuation_density.csv",
     "s_rcp": S_RCP_JSON,
+    # the homogeneity rule (equation_of_state.heterogeneous) and phi_J
+    "packings": f"{RESULTS}/tables/packings.csv",
 }
 if EOS_CONFIG["phi_rlp"] == "extrapolated":
     EOS_INPUT["rlp"] = f"{RESULTS}/tables/rlp.csv"

@@ -1030,6 +1030,17 @@ properties:
           does not set the systematic X_sys, s_sys: that is the larger change with those
           packings at their window fit or with every packing at sigma2_nmax, the whole
           range of plateau_max.
+      heterogeneous:
+        type: string
+        enum: [exclude, keep]
+        default: exclude
+        description: >
+          The packings that packings.csv judges heterogeneous (homogeneous = 0: plateau
+          above that of an exactly extensive packing in the same box by more than
+          packings_table.homogeneity_sigma of its error, analysis.fluctuations.homogeneous)
+          are left out of the equation of state, from its fits and from its lines' phi
+          ranges (`exclude`), or kept (`keep`). The EOS is computed the other way too, and
+          the change is reported as X_hom, s_hom: the cut is a chosen one.
       collapse_alpha:
         type: number
         exclusiveMinimum: 0
