@@ -109,14 +109,19 @@ def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
     )
     unj = ladder[~ladder["jammed"]]
     fit["phi_unjammed"] = float(unj["phi"].iloc[0]) if len(unj) else math.nan
-    if not math.isfinite(fit["phi_J"]) and len(sel):
-        # too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined
-        bracket = jamming_bracket(float(sel["phi"].min()), fit["phi_unjammed"])
+    # too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined. The
+    # upper bound is the lowest jammed unloading rung, or, when the first dilation from the
+    # top of the ladder already unjammed, that top rung (the state it was dilated from).
+    top = ladder[(ladder["branch"] == "load") & ladder["settled"] & ladder["jammed"]]
+    upper = sel if len(sel) else top.tail(1)
+    if not math.isfinite(fit["phi_J"]) and len(upper):
+        bracket = jamming_bracket(float(upper["phi"].min()), fit["phi_unjammed"])
         if math.isfinite(bracket["phi_J"]):
             fit.update(bracket)
             fit["method"] += (
-                f"; phi_J bracketed between the lowest jammed rung "
-                f"({sel['phi'].min():.6f}) and the unjammed one ({fit['phi_unjammed']:.6f})"
+                f"; phi_J bracketed between the lowest jammed "
+                f"{'unloading' if len(sel) else 'top'} rung ({upper['phi'].min():.6f}) and "
+                f"the unjammed one ({fit['phi_unjammed']:.6f})"
             )
             return fit
     # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation

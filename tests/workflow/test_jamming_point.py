@@ -207,3 +207,22 @@ def test_too_few_rungs_bracket_phi_J_between_the_last_jammed_and_the_unjammed_ru
     assert fit["phi_J"] == pytest.approx((0.57447 + 0.57437) / 2, abs=1e-12)
     assert fit["phi_J_sys"] == pytest.approx(5e-5, rel=1e-6) and "bracketed" in fit["method"]
     assert np.isnan(fit["Z_J"]) and np.isnan(fit["phi_J_err"])
+
+
+def test_a_ladder_whose_first_dilation_unjams_brackets_phi_J_from_its_top_rung():
+    """A frictionless packing that rearranged denser while loaded: the first dilation from
+    the top rung unjams it (as mu = 0 at N = 10^4, Gamma = 1e-5 did). phi_J lies between
+    the unjammed rung and the top rung it was dilated from."""
+    from analysis.steps.jamming_point import fit_ladder
+
+    lad = pd.DataFrame({"branch": ["load", "load", "unload"],
+                        "pstar": [3.0e-7, 7.9e-6, 2.0e-10],
+                        "phi": [0.63639, 0.63928, 0.63758],
+                        "settled": True, "Z": [5.99, 6.19, 0.1],
+                        "Z_rattler2": [5.99, 6.19, 0.1],
+                        "Z_rattler4": [5.99, 6.19, np.nan]})  # fmt: skip
+    lad["jammed"] = lad["pstar"] >= 1e-9
+    fit = fit_ladder(lad, min_rungs=3)
+    assert fit["phi_J"] == pytest.approx((0.63928 + 0.63758) / 2, abs=1e-12)
+    assert fit["phi_J_sys"] == pytest.approx(0.00085, rel=1e-6) and "top rung" in fit["method"]
+    assert np.isnan(fit["Z_J"])
