@@ -121,11 +121,18 @@ def test_tiny_end_to_end_campaign(tmp_path):
         ), name
     fd = pd.read_csv(tmp_path / "results/tables/fluctuation_density.csv")
     assert sorted(fd["mu"]) == [0.0, float("inf")]
-    # one packing per Z line: the collapse test is recorded, and says it cannot decide
-    collapse = read_json(tmp_path / "results/tables/equation_of_state.csv.provenance.json")[
-        "sigma2_collapse"
-    ]
-    assert collapse["n_lines"] == 2 and collapse["delta_dof"] == 0
+    # The EOS leaves out the packings packings.csv judges heterogeneous (a tiny packing's
+    # plateau is noisy, so either may be), and says which; one packing per Z line: the
+    # collapse test is recorded, and says it cannot decide.
+    prov = read_json(tmp_path / "results/tables/equation_of_state.csv.provenance.json")
+    heterogeneous = table[table["homogeneous"] == 0]
+    left_out = prov["homogeneity"]["heterogeneous_packings"]
+    assert sorted(p["mu"] for p in left_out) == sorted(heterogeneous["mu"])
+    kept = set(table["mu"]) - set(heterogeneous["mu"])
+    collapse = prov["sigma2_collapse"]
+    assert collapse["n_lines"] == len(kept) >= 1
+    if len(kept) == 2:
+        assert collapse["delta_dof"] == 0
     assert collapse["collapses"] is None
     sh = pd.read_csv(tmp_path / "results/tables/shannon_entropy.csv")
     assert len(sh[sh["primary"]]) == 2  # one primary reading per packing, then the other rules
