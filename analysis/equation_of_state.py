@@ -572,14 +572,18 @@ class EquationOfState:
         cols = _columns(fluctuations)
         judged = _judge_packings(cols, packings, names[2])
         het = judged["homogeneous"] == 0.0
-        keep = het if st.heterogeneous == "keep" else np.zeros_like(het)
-        main = {k: v[~het | keep] for k, v in cols.items()}
+        # the rows each rule keeps; the EOS is made by the setting's rule, and by the other
+        # one for X_hom, s_hom
+        rows = {"exclude": ~het, "keep": np.ones_like(het)}
+        used = rows[st.heterogeneous]
+        main = {k: v[used] for k, v in cols.items()}
         result = self._compute(main, s_rcp, rlp, names)
         other = None
         if het.any():
-            alt = {k: v[~het] for k, v in cols.items()} if st.heterogeneous == "keep" else cols
+            (other_rule,) = set(HETEROGENEOUS_RULES) - {st.heterogeneous}
             try:
-                other = self._compute(alt, s_rcp, rlp, names)
+                other = self._compute({k: v[rows[other_rule]] for k, v in cols.items()},
+                                      s_rcp, rlp, names)  # fmt: skip
             except NothingToIntegrate as err:
                 log.warning("no EOS the other way round for X_hom: %s", err)
         table = {**result.table, **_hom_systematic(result.table, other.table if other else None,
@@ -599,7 +603,7 @@ class EquationOfState:
             "systematic": "X_hom, s_hom: |change| against the EOS made the other way",
         }
         result.provenance["phi_used"] = PHI_USED
-        result.provenance["phi_minus_phi_J"] = _phi_minus_phi_j(main, judged, ~het | keep)
+        result.provenance["phi_minus_phi_J"] = _phi_minus_phi_j(main, judged, used)
         if hom_ids:
             log.info("%d heterogeneous packing(s) %s: %s", len(hom_ids),
                      "kept" if st.heterogeneous == "keep" else "left out", hom_ids)  # fmt: skip
