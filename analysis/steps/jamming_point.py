@@ -109,21 +109,8 @@ def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
     )
     unj = ladder[~ladder["jammed"]]
     fit["phi_unjammed"] = float(unj["phi"].iloc[0]) if len(unj) else math.nan
-    # too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined. The
-    # upper bound is the lowest jammed unloading rung, or, when the first dilation from the
-    # top of the ladder already unjammed, that top rung (the state it was dilated from).
-    top = ladder[(ladder["branch"] == "load") & ladder["settled"] & ladder["jammed"]]
-    upper = sel if len(sel) else top.tail(1)
-    if not math.isfinite(fit["phi_J"]) and len(upper):
-        bracket = jamming_bracket(float(upper["phi"].min()), fit["phi_unjammed"])
-        if math.isfinite(bracket["phi_J"]):
-            fit.update(bracket)
-            fit["method"] += (
-                f"; phi_J bracketed between the lowest jammed "
-                f"{'unloading' if len(sel) else 'top'} rung ({upper['phi'].min():.6f}) and "
-                f"the unjammed one ({fit['phi_unjammed']:.6f})"
-            )
-            return fit
+    if not math.isfinite(fit["phi_J"]):
+        return _bracketed(fit, sel, ladder)
     # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation
     # that does (the approach to p = 0 of a frictional packing is not Hertzian all the way)
     # has the gap added to its systematic, and the method says so.
@@ -133,6 +120,26 @@ def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
         fit["method"] += (
             f"; the extrapolation lies {gap:.2g} below the phi where the ladder unjammed "
             f"({fit['phi_unjammed']:.6f}): that gap is in phi_J_sys"
+        )
+    return fit
+
+
+def _bracketed(fit: dict, sel: pd.DataFrame, ladder: pd.DataFrame) -> dict:
+    """Too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined. The
+    upper bound is the lowest jammed unloading rung (``sel``), or, when the first dilation
+    from the top of the ladder already unjammed, that top rung (the state it was dilated
+    from); the lower bound is ``phi_unjammed``. ``fit`` unchanged when neither exists."""
+    top = ladder[(ladder["branch"] == "load") & ladder["settled"] & ladder["jammed"]]
+    upper = sel if len(sel) else top.tail(1)
+    if not len(upper):
+        return fit
+    bracket = jamming_bracket(float(upper["phi"].min()), fit["phi_unjammed"])
+    if math.isfinite(bracket["phi_J"]):
+        fit.update(bracket)
+        fit["method"] += (
+            f"; phi_J bracketed between the lowest jammed "
+            f"{'unloading' if len(sel) else 'top'} rung ({upper['phi'].min():.6f}) and "
+            f"the unjammed one ({fit['phi_unjammed']:.6f})"
         )
     return fit
 
