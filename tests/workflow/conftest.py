@@ -1,11 +1,14 @@
 """The tests in this folder run snakemake or LAMMPS: each carries the ``workflow`` marker
 (``pytest -m "not workflow"`` runs the unit tests alone, in tests/unit)."""
 
+from pathlib import Path
+
 import pytest
+
+HERE = Path(__file__).parent
 
 
 def pytest_collection_modifyitems(config, items):
-    here = str(__file__).rsplit("/", 1)[0]
     for item in items:
-        if str(item.fspath).startswith(here + "/"):
+        if HERE in Path(item.path).parents:
             item.add_marker(pytest.mark.workflow)
