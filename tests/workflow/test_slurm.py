@@ -271,13 +271,17 @@ def test_packing_over_its_time_limit_resumes(tmp_path):
     (as an administrator may), resumes from the newest checkpoint, and the packing is the one
     of an uninterrupted local run."""
     # the gas at rest (random points freed of overlaps): the compression, checkpointed every
-    # 2000 MD steps, starts at once, so that the first minute ends past a checkpoint
+    # 2000 MD steps, starts at once, so that the first minute ends past a checkpoint. At
+    # Gamma = 1e-5 the packing took 51 s on an idle core here and ended within its limit on a
+    # CI machine; at 1e-6 it is about 450 segments, some 5 minutes, on any machine well past
+    # the limit and the up to 30 s slurmctld takes to enforce it (the test took 729 s here
+    # beside a campaign at load 6).
     extra = {
-        "sweep": {"N": 500, "mu": [0.0], "Gamma": [1.0e-5]},
+        "sweep": {"N": 500, "mu": [0.0], "Gamma": [1.0e-6]},
         "protocol": {"gas": "rest"},
         "lammps": {"runtime_minutes": 1},
     }
-    sp = "mu0_Gamma1e-05_phii0.4_N500_seed1"
+    sp = "mu0_Gamma1e-06_phii0.4_N500_seed1"
     target = f"{RESULTS}/packing/{sp}/summary.json"
     local = locally(checkout(tmp_path / "local", extra), target, extra=True)
     folder = checkout(tmp_path / "checkout", extra)
@@ -297,7 +301,8 @@ def test_packing_over_its_time_limit_resumes(tmp_path):
     states += [state(j) for j in ids[1:]]
     record("time_limit", wall_s=round(wall, 1), local_wall_s=round(local_wall, 1),
            slurm_jobs=len(submitted(folder)), states=states)  # fmt: skip
-    assert len(ids) == 2 and states == ["TIMEOUT", "COMPLETED"], f"not one time-out: {states}"
+    assert len(ids) == 2, f"packing jobs {ids}: the packing ended within its limit ({wall:.0f} s)"
+    assert states == ["TIMEOUT", "COMPLETED"], f"not one time-out: {states}"
     same_packing(tmp_path / "local", folder, sp, attempts=2)
     assert_no_processes(folder, submitted(folder), within=30)
 
