@@ -229,24 +229,30 @@ def cluster_volumes(
     n_max: int,
     tie_break: str,
     tie_seed: int = 1,
+    sizes=None,
 ) -> np.ndarray:
     """W_n of the n-clusters of each seed, shape (S, n_max): column n-1 is W_n.
 
     volumes : (N,) per-particle volumes (any unit; V_g in this project)
     pairs : (M, 2) contact pairs; positions : (N, 3) and box_length : (3,) in one length unit,
     used only for the ``distance`` tie-break (see module docstring). Entries are NaN where
-    the seed's connected component has fewer than n particles. Memory S n_max: meant for tests and
-    small inputs; ``cluster_moments`` streams.
+    the seed's connected component has fewer than n particles. sizes : (K,) cluster sizes in
+    [1, n_max]; then only their columns are kept, shape (S, K), and the seeds are streamed
+    in batches (memory S K), as for the W_n histograms of ``PackingFluctuations``. Without
+    it memory is S n_max: meant for tests and small inputs; ``cluster_moments`` streams.
     """
     volumes = np.asarray(volumes, dtype=float)
     adj = adjacency(pairs, len(volumes))
     seeds = np.asarray(seeds, dtype=np.int64)
-    out = np.empty((len(seeds), n_max))
+    cols = np.arange(n_max) if sizes is None else np.asarray(sizes, dtype=np.int64) - 1
+    if cols.size and (cols.min() < 0 or cols.max() >= n_max):
+        raise ValueError(f"cluster sizes must be in [1, n_max={n_max}], got {list(cols + 1)}")
+    out = np.empty((len(seeds), len(cols)))
     key = _tie_key(tie_break, len(volumes), tie_seed)
     for sl in _batches(len(seeds), len(volumes), n_max):
         idx = _ordered_batch(adj, seeds[sl], n_max, np.asarray(positions, float), box_length, key)
         w = np.where(idx >= 0, volumes[np.maximum(idx, 0)], np.nan)
-        out[sl] = np.cumsum(w, axis=1)
+        out[sl] = np.cumsum(w, axis=1)[:, cols]
     return out
 
 
@@ -781,6 +787,7 @@ class FluctuationSettings:
     tie_break: str
     grid_points: int
     gap_tol: float
+    histogram_sizes: list
 
     @classmethod
     def from_config(cls, section) -> FluctuationSettings:
@@ -802,10 +809,15 @@ class FluctuationResult:
     """``table``: {column: (n_max,) array}, one row per cluster size n = 1..n_max (W in
     V_g): ``n``, ``mean_W``, ``mean_W_err``, ``var_W``, ``var_W_err``, ``n_clusters``,
     ``mean_W_euclid``, ``var_W_euclid``, ``var_W_euclid_err``; ``record``: the fits and
-    diagnostics (``analysis.steps.fluctuations.DENSITY_COLUMNS``) and the settings used."""
+    diagnostics (``analysis.steps.fluctuations.DENSITY_COLUMNS``) and the settings used;
+    ``samples``: {column: (S K,) array}, the volume W (V_g) of the n-cluster of every seed
+    for each n of ``histogram_sizes`` up to n_max (long form: ``n``, ``block``, the seed's
+    spatial block of the jackknife, ``W``), the input of the overlapping histograms of W_n
+    (``analysis.histograms``)."""
 
     table: dict
     record: dict
+    samples: dict
 
 
 def _calibrated_fit(moments: list, truth: np.ndarray, n_particles: int, st) -> tuple:
@@ -899,6 +911,17 @@ class PackingFluctuations:
             surrogate_sizes=grid,
         )
         mom = moms[0]
+        # W_n of every seed's n-cluster (the clusters of the moments) at the histogram sizes
+        sizes = np.array(sorted({int(k) for k in st.histogram_sizes if k <= n_max}), np.int64)
+        w_n = np.zeros((len(seeds), 0))
+        if sizes.size:
+            w_n = cluster_volumes(w, pairs, packing.positions, packing.box_length, seeds,
+                                  int(sizes[-1]), st.tie_break, st.seed, sizes=sizes)  # fmt: skip
+        samples = {
+            "n": np.repeat(sizes, len(seeds)),
+            "block": np.tile(blocks, sizes.size),
+            "W": w_n.T.reshape(-1),
+        }
         truth = surrogates[:, members].var(1, ddof=1)
         fit, var_jk, (mean, var) = _calibrated_fit(moms, truth, packing.N, st)
         e_blocks = seed_blocks(packing.positions[all_seeds], packing.box_lo, packing.box_length,
@@ -961,4 +984,4 @@ class PackingFluctuations:
             fit_euclid={k: v for k, v in e_fit.items() if k.startswith("fit_")},
             config=st.as_dict(),
         )
-        return FluctuationResult(table, record)
+        return FluctuationResult(table, record, samples)

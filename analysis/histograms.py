@@ -35,6 +35,9 @@ over spatial blocks of the samples is used instead (``inverse_compactivity_diffe
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, fields
+
 import numpy as np
 
 __all__ = [
@@ -43,6 +46,11 @@ __all__ = [
     "inverse_compactivity_difference",
     "rebin",
     "proportionality_fit",
+    "eq1_difference",
+    "gaussian_difference",
+    "HistogramSettings",
+    "OverlappingHistograms",
+    "summarise",
 ]
 
 
@@ -192,3 +200,186 @@ def proportionality_fit(x, y, x_err, y_err, n_iter: int = 5) -> dict:
     scale = np.sqrt(max(1.0, chi2 / dof)) if dof > 0 else 1.0
     return {"R": r, "R_err": raw * float(scale), "R_err_raw": raw, "chi2": chi2, "dof": dof,
             "n": int(x.size)}  # fmt: skip
+
+
+def eq1_difference(phi, X, X_err, X_sys, phi1: float, phi2: float) -> tuple:
+    """Eq. (1)'s 1/X(phi1) - 1/X(phi2) on one line's grid, with its errors.
+
+    phi, X, X_err : (K,) the line's grid (X = inf at phi_RLP, 1/X = 0 there); X_sys : (K,)
+    the line's systematic errors of X combined in quadrature (0 where none). 1/X is
+    interpolated linearly in phi; the errors are |Delta| times the relative errors X_err/X
+    (statistical) and X_sys/X (systematic) at the pair's mid phi. Returns (Delta, stat,
+    sys) in 1/V_g.
+    """
+    order = np.argsort(np.asarray(phi, dtype=float))
+    phi = np.asarray(phi, dtype=float)[order]
+    X = np.asarray(X, dtype=float)[order]
+    X_err = np.asarray(X_err, dtype=float)[order]
+    X_sys = np.nan_to_num(np.asarray(X_sys, dtype=float)[order])
+    inv = np.where(np.isinf(X), 0.0, 1.0 / X)
+    delta = float(np.interp(phi1, phi, inv) - np.interp(phi2, phi, inv))
+    mid = 0.5 * (phi1 + phi2)
+    fin = np.isfinite(X)
+    x_mid = float(np.interp(mid, phi[fin], X[fin]))
+    rel = float(np.interp(mid, phi[fin], X_err[fin])) / x_mid
+    sys = float(np.interp(mid, phi[fin], X_sys[fin])) / x_mid
+    return delta, abs(delta) * rel, abs(delta) * sys
+
+
+def gaussian_difference(n: int, phi1: float, phi2: float, var1: float, var2: float) -> float:
+    """n (1/phi2 - 1/phi1) / var(W_n): the Delta(1/X) of two Gaussian histograms of W_n with
+    means n/phi (V_g) and the pair's mean variance var(W_n) (V_g^2). At large n, where W_n
+    is Gaussian, the log-ratio slope reduces to this, the finite difference of Eq. (1) with
+    sigma2 = var(W_n)/n; at n = 1 it is the single cell's own compactivity."""
+    return n * (1.0 / phi2 - 1.0 / phi1) / (0.5 * (var1 + var2))
+
+
+@dataclass(frozen=True)
+class HistogramSettings:
+    """The ``overlapping_histograms`` config section (schema: workflow/schemas/
+    config.schema.yaml, the one home of its defaults)."""
+
+    bins: int
+    min_count: float
+    z_max: float
+
+    @classmethod
+    def from_config(cls, section) -> HistogramSettings:
+        if isinstance(section, cls):
+            return section
+        missing = [f.name for f in fields(cls) if f.name not in section]
+        if missing:
+            raise KeyError(f"overlapping_histograms: missing config keys {missing}")
+        return cls(**{f.name: section[f.name] for f in fields(cls)})
+
+
+#: Columns of overlapping_histograms.csv (declared with units in analysis.tables).
+PAIR_COLUMNS = [
+    "mu", "sp_1", "sp_2", "phi_1", "phi_2", "n", "delta_inv_x", "delta_inv_x_err",
+    "chi2_dof", "n_bins", "delta_inv_x_eq1", "delta_inv_x_eq1_err", "delta_inv_x_eq1_sys",
+    "z", "delta_inv_x_gauss",
+]  # fmt: skip
+
+
+class OverlappingHistograms:
+    """Delta(1/X) of neighbouring packings of each Z(mu) line from the histograms of W_n,
+    against Eq. (1): ``OverlappingHistograms(settings).compute(samples, packings, eos,
+    rcp_state) -> (table, summary)``.
+
+    samples : {sp: (n (M,), block (M,), W (M,))}, the n-cluster volumes (V_g) of every seed
+    with its spatial block (``analysis.fluctuations.PackingFluctuations``); packings : table
+    with ``sp``, ``mu``, ``phi``; eos : the equation of state (``mu``, ``phi``, ``X``,
+    ``X_err``, and ``X_sys``, ``X_form``, ``X_gas`` where present); rcp_state : the
+    equation of state's RCP state (``inv_X_slope``, ``inv_X_slope_err``: d(1/X)/dphi of the
+    mu = 0 packings) or None.
+
+    Along every line the packings are sorted by phi; for each neighbouring pair (1 the
+    denser) and each n that both have, ``inverse_compactivity_difference`` over ``bins``
+    common bins gives Delta(1/X) = 1/X1 - 1/X2, its error the larger of the delete-one-block
+    jackknife (samples of one block removed from both packings: clusters of nearby seeds
+    overlap) and the fit's chi2-scaled error. Eq. (1)'s prediction is ``eq1_difference``
+    on the line's grid; on the RCP state (mu = 0, no line) d(1/X)/dphi (phi1 - phi2).
+    """
+
+    def __init__(self, settings):
+        self.settings = HistogramSettings.from_config(settings)
+
+    def _eq1(self, eos_line, rcp, mu, phi1, phi2):
+        if len(eos_line) > 1:
+            sys_cols = [c for c in ("X_sys", "X_form", "X_gas") if c in eos_line]
+            sys = np.sqrt(sum(np.nan_to_num(eos_line[c].to_numpy(float)) ** 2
+                              for c in sys_cols)) if sys_cols else 0.0 * eos_line["X"]  # fmt: skip
+            return eq1_difference(eos_line["phi"], eos_line["X"], eos_line["X_err"], sys,
+                                  phi1, phi2)  # fmt: skip
+        if float(mu) == 0.0 and rcp:
+            return (rcp["inv_X_slope"] * (phi1 - phi2),
+                    rcp["inv_X_slope_err"] * abs(phi1 - phi2), 0.0)  # fmt: skip
+        return math.nan, math.nan, math.nan
+
+    def _pair(self, s1, s2, n):
+        st = self.settings
+        (n1, b1, w1), (n2, b2, w2) = s1, s2
+        a, b = n1 == n, n2 == n
+        w1, w2, b1, b2 = w1[a], w2[b], b1[a], b2[b]
+        ok1, ok2 = np.isfinite(w1), np.isfinite(w2)
+        w1, w2, b1, b2 = w1[ok1], w2[ok2], b1[ok1], b2[ok2]
+        groups = (b1, b2) if np.union1d(b1, b2).size >= 2 else (None, None)
+        try:
+            res = inverse_compactivity_difference(w1, w2, st.bins, st.min_count, *groups)
+        except ValueError:  # no common range
+            res = log_ratio_fit(np.linspace(0, 1, 4), np.zeros(3), np.zeros(3), st.min_count)
+        err = res["delta_inv_x_err"]
+        if "delta_inv_x_err_fit" in res:
+            err = float(np.nanmax([err, res["delta_inv_x_err_fit"]]))
+        var = (float(np.var(w1, ddof=1)), float(np.var(w2, ddof=1)))
+        return res, err, var
+
+    def compute(self, samples: dict, packings, eos, rcp_state=None):
+        import pandas as pd
+
+        rows = []
+        for mu, line in packings.sort_values("phi").groupby("mu"):
+            line = line[line["sp"].isin(list(samples))]
+            eos_line = eos[eos["mu"] == mu]
+            pairs = zip(line.iloc[1:].iterrows(), line.iloc[:-1].iterrows(), strict=True)
+            for (_, a), (_, b) in pairs:
+                s1, s2 = samples[a["sp"]], samples[b["sp"]]
+                phi1, phi2 = float(a["phi"]), float(b["phi"])
+                d_eq1, e_eq1, s_eq1 = self._eq1(eos_line, rcp_state, mu, phi1, phi2)
+                for n in np.intersect1d(np.unique(s1[0]), np.unique(s2[0])):
+                    res, err, var = self._pair(s1, s2, n)
+                    total = math.sqrt(err**2 + e_eq1**2 + s_eq1**2)
+                    rows.append({
+                        "mu": mu, "sp_1": a["sp"], "sp_2": b["sp"], "phi_1": phi1,
+                        "phi_2": phi2, "n": int(n), "delta_inv_x": res["delta_inv_x"],
+                        "delta_inv_x_err": err,
+                        "chi2_dof": res["chi2"] / res["dof"] if res["dof"] else math.nan,
+                        "n_bins": res["n_bins"], "delta_inv_x_eq1": d_eq1,
+                        "delta_inv_x_eq1_err": e_eq1, "delta_inv_x_eq1_sys": s_eq1,
+                        "z": (res["delta_inv_x"] - d_eq1) / total if total > 0 else math.nan,
+                        "delta_inv_x_gauss": gaussian_difference(int(n), phi1, phi2, *var),
+                    })  # fmt: skip
+        table = pd.DataFrame(rows, columns=PAIR_COLUMNS)
+        return table, summarise(table, self.settings.z_max)
+
+
+def _agreement(t, z_max: float) -> dict:
+    eq1_err = np.hypot(t["delta_inv_x_eq1_err"], t["delta_inv_x_eq1_sys"])
+    r = proportionality_fit(t["delta_inv_x_eq1"], t["delta_inv_x"], eq1_err,
+                            t["delta_inv_x_err"])  # fmt: skip
+    z = t["z"].to_numpy(float)
+    r["n_within"] = int(np.sum(np.abs(z[np.isfinite(z)]) <= z_max))
+    r["n_pairs"] = int(np.isfinite(z).sum())
+    return r
+
+
+def _summary_at(t, z_max: float) -> dict:
+    frictional = t[t["mu"] != 0]
+    gauss = proportionality_fit(frictional["delta_inv_x_gauss"], frictional["delta_inv_x"],
+                                0.0 * frictional["delta_inv_x"],
+                                frictional["delta_inv_x_err"])  # fmt: skip
+    return {
+        "all": _agreement(t, z_max) if len(t) else None,
+        "frictional": _agreement(frictional, z_max) if len(frictional) else None,
+        "lines": {str(mu): _agreement(g, z_max) for mu, g in t.groupby("mu")},
+        "gauss_frictional": gauss,
+    }
+
+
+def summarise(table, z_max: float) -> dict:
+    """Agreement of the histograms with Eq. (1), for each cluster size n (``by_n``) and at
+    the largest n (the headline, the top-level keys): the slope R of Delta_hist = R Delta_Eq1
+    through the origin (``proportionality_fit``) per line, over the frictional lines and
+    over all pairs, the pairs within z_max, and R against ``gaussian_difference``."""
+    by_n = {str(int(n)): _summary_at(t, z_max) for n, t in table.groupby("n")}
+    n_top = int(table["n"].max()) if len(table) else None
+    head = by_n[str(n_top)] if n_top is not None else _summary_at(table, z_max)
+    return {
+        "rule": "Delta_hist = R Delta_Eq1 through the origin (effective variance, error scaled "
+        "by sqrt(max(1, chi2/dof))); R = 1 when the two estimators agree; headline at the "
+        "largest cluster size n",
+        "z_max": float(z_max),
+        "n": n_top,
+        **head,
+        "by_n": by_n,
+    }

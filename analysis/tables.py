@@ -130,9 +130,10 @@ var/n at n ~ N/10 or their window fit, the form of the sigma2 fit and the gas;
 ``extrapolated`` marks phi outside the line's fitted packings.""",
     "overlapping_histograms": """\
 Compactivity differences by overlapping histograms (McNamara et al., PRE 80, 031301, 2009), one
-row per pair of neighbouring packings of a Z(mu) line: 1/X1 - 1/X2 from the slope of the log
-ratio of their single-cell volume histograms, beside Eq. (1)'s difference with its errors. The
-figure plots one against the other; the provenance holds the slope R (1 when they agree).""",
+row per pair of neighbouring packings of a Z(mu) line and cluster size n: 1/X1 - 1/X2 from the
+slope of the log ratio of their histograms of the n-cluster volume W_n, beside Eq. (1)'s
+difference with its errors. The figure plots one against the other; the provenance holds the
+slope R (1 when they agree) for each n.""",
     "shannon": """\
 Shannon entropy of Voronoi cluster classes, per packing and cluster size n: H(n) = -sum p ln p
 over the nauty classes of m sampled n-clusters, with the number of classes, m and ln m.""",
@@ -400,24 +401,24 @@ EQUATION_OF_STATE = Table(
 OVERLAPPING_HISTOGRAMS = Table(
     "overlapping_histograms",
     "overlapping_histograms",
-    "pair of neighbouring packings of a Z(mu) line",
-    "Delta(1/X) of overlapping single-cell histograms against Eq. (1).",
+    "pair of neighbouring packings of a Z(mu) line and cluster size n",
+    "Delta(1/X) of overlapping histograms of W_n against Eq. (1).",
     _cols(
         ("mu", "", "friction of the line"),
         ("sp_1", "", "the denser packing"),
         ("sp_2", "", "the looser packing"),
         ("phi_1", "", "phi of sp_1"),
         ("phi_2", "", "phi of sp_2"),
-        ("n", "", "subsystem size (one Voronoi cell)"),
-        ("delta_inv_x", "1/V_g", "1/X1 - 1/X2 from the slope of ln(c1/c2) against W"),
-        ("delta_inv_x_err", "1/V_g", "error of delta_inv_x"),
+        ("n", "", "subsystem size: grains of the contact cluster (1: one Voronoi cell)"),
+        ("delta_inv_x", "1/V_g", "1/X1 - 1/X2 from the slope of ln(c1/c2) against W_n"),
+        ("delta_inv_x_err", "1/V_g", "error: block jackknife or scaled fit error, the larger"),
         ("chi2_dof", "", "how straight the log ratio is"),
         ("n_bins", "", "common bins of the fit"),
         ("delta_inv_x_eq1", "1/V_g", "Eq. (1)'s prediction for the pair"),
         ("delta_inv_x_eq1_err", "1/V_g", "its statistical error"),
         ("delta_inv_x_eq1_sys", "1/V_g", "its systematic error"),
         ("z", "", "difference over the errors combined"),
-        ("delta_inv_x_cell", "1/V_g", "(1/phi2 - 1/phi1) / var(W_1), the cell's own"),
+        ("delta_inv_x_gauss", "1/V_g", "n (1/phi2 - 1/phi1) / var(W_n), two Gaussians' value"),
     ),
 )
 

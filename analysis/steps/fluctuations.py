@@ -9,6 +9,9 @@
   contact network, and ``mean_W_euclid``, ``var_W_euclid``, ``var_W_euclid_err`` for the
   clusters of the n nearest centres (W in units of V_g; errors: delete-one-block jackknife
   over b^3 spatial blocks of seeds).
+- ``cluster_volumes.csv``: ``n``, ``block``, ``W``: the volume W (V_g) of every seed's
+  n-cluster for n in ``histogram_sizes`` (up to n_max), with the seed's jackknife block;
+  read by step ``overlapping_histograms``.
 - ``density.json`` (the ``record``): the surface-corrected extensivity fit
   (``analysis.fluctuations.extensivity_fit``) of both cluster rules, the structure-factor
   estimate, var(W_n)/n at n_max, the plateau ratio, the state point, phi, Z, the cluster
@@ -41,8 +44,10 @@ from analysis.io import (
 log = logging.getLogger(__name__)
 
 
-def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> None:
-    """Step ``fluctuations``: one packing's files -> ``clusters`` csv + ``record`` json."""
+def fluctuations(dump, contacts, summary, clusters, record, cluster_volumes,
+                 config: dict) -> None:  # fmt: skip
+    """Step ``fluctuations``: one packing's files -> ``clusters`` csv, ``record`` json and
+    ``cluster_volumes`` csv (the samples of W_n at the histogram sizes)."""
     packing = read_packing_files(dump, contacts)
     state = read_json(summary)
     missing = [k for k in [*STATE_POINT_COLUMNS, "Z", "id"] if k not in state]
@@ -74,6 +79,7 @@ def fluctuations(dump, contacts, summary, clusters, record, config: dict) -> Non
         fit["plateau_err"],
     )
     atomic_write_csv(table, clusters, provenance=rec["provenance"])
+    atomic_write_csv(pd.DataFrame(result.samples), cluster_volumes, provenance=rec["provenance"])
     atomic_write_json(rec, record)
 
 

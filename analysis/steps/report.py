@@ -366,17 +366,24 @@ def _overlapping_histograms(t):
         return math.nan, math.nan, math.nan, "no pair with both estimates"
     zero = (agreement.get("lines") or {}).get("0.0")
     rcp = f"; mu = 0 (RCP state): R = {zero['R']:.3g} +- {zero['R_err']:.2g}" if zero else ""
-    cell = agreement.get("cell_frictional") or {}
-    if math.isfinite(cell.get("R", math.nan)):
-        rcp += (f"; against the single-cell Gaussian (1/phi2 - 1/phi1)/var(W_1): "
-                f"R = {cell['R']:.3g} +- {cell['R_err']:.2g}")  # fmt: skip
+    gauss = agreement.get("gauss_frictional") or {}
+    if math.isfinite(gauss.get("R", math.nan)):
+        rcp += (f"; against two Gaussians' n (1/phi2 - 1/phi1)/var(W_n): "
+                f"R = {gauss['R']:.3g} +- {gauss['R_err']:.2g}")  # fmt: skip
+    others = [
+        f"n = {n}: {f['R']:.3g} +- {f['R_err']:.2g}"
+        for n, s in (agreement.get("by_n") or {}).items()
+        if (f := s.get("frictional")) and math.isfinite(f.get("R", math.nan))
+    ]
     return (
         float(a["R"]),
         float(a["R_err"]),
         math.nan,
         f"slope R of Delta(1/X)_hist = R Delta(1/X)_Eq1 over {a['n']} pairs of neighbouring "
-        f"frictional packings (single cells; chi2/dof {a['chi2'] / max(a['dof'], 1):.3g}; "
-        f"{a['n_within']} of {a['n_pairs']} pairs within {agreement['z_max']:g} sigma){rcp}",
+        f"frictional packings, clusters of n = {agreement.get('n')} grains (chi2/dof "
+        f"{a['chi2'] / max(a['dof'], 1):.3g}; {a['n_within']} of {a['n_pairs']} pairs within "
+        f"{agreement['z_max']:g} sigma){rcp}"
+        + (f"; R by n: {', '.join(others)}" if others else ""),
     )
 
 

@@ -103,6 +103,17 @@ def test_chain_cluster_rule():
     np.testing.assert_allclose(w[0], np.cumsum([10, 9, 11, 8, 12]))
 
 
+def test_cluster_volumes_at_chosen_sizes_are_the_columns_of_all_sizes():
+    pairs, pos, box = cubic_graph(5)
+    vol = np.random.default_rng(1).random(125)
+    full = fl.cluster_volumes(vol, pairs, pos, box, np.arange(125), 30, TIE, tie_seed=2)
+    some = fl.cluster_volumes(vol, pairs, pos, box, np.arange(125), 30, TIE, tie_seed=2,
+                              sizes=[1, 8, 30])  # fmt: skip
+    np.testing.assert_array_equal(some, full[:, [0, 7, 29]])
+    with pytest.raises(ValueError, match="cluster sizes"):
+        fl.cluster_volumes(vol, pairs, pos, box, np.arange(3), 4, TIE, sizes=[5])
+
+
 def test_random_tie_break_is_seeded():
     pairs, pos, box = cubic_graph(5)
     vol = np.random.default_rng(0).random(125)
@@ -371,12 +382,22 @@ def test_packing_mean_is_n_over_phi(tie, rtol):
 @pytest.mark.skipif(not (TINY / "final.dump").exists(), reason="tests/data/packing_tiny missing")
 def test_step_on_tiny_packing(tmp_path):
     clusters, record = tmp_path / "c.csv", tmp_path / "d.json"
+    volumes = tmp_path / "v.csv"
     cfg = settings(n_max_fraction=0.2, n_lo=4, color_by="mu")
     fluctuations(TINY / "final.dump", TINY / "contacts.dump", TINY / "summary.json",
-                 clusters, record, cfg)  # fmt: skip
+                 clusters, record, volumes, cfg)  # fmt: skip
     t = pd.read_csv(clusters)
     rec = json.loads(record.read_text())
     assert list(t["n"]) == list(range(1, 51))
+    # the W_n samples are the moments' clusters: their mean and variance are the table's
+    # (to the 10 digits of the csv)
+    v = pd.read_csv(volumes)
+    sizes = [n for n in cfg["histogram_sizes"] if n <= 50]
+    assert sorted(v["n"].unique()) == sizes and len(v) == len(sizes) * rec["n_seeds"]
+    assert set(v["block"]) <= set(range(cfg["blocks_per_side"] ** 3))
+    for n, g in v.groupby("n"):
+        assert g["W"].mean() == pytest.approx(t["mean_W"].iloc[n - 1], rel=1e-8)
+        assert g["W"].var(ddof=1) == pytest.approx(t["var_W"].iloc[n - 1], rel=1e-6)
     assert np.all(t["var_W"] > 0) and np.all(t["var_W_err"] > 0)
     assert np.all(t["var_W_euclid"] > 0)
     assert rec["N"] == 250 and rec["n_component"] <= 250

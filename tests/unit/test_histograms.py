@@ -103,51 +103,118 @@ def test_proportionality_fit_recovers_a_known_slope():
     assert both["R"] == pytest.approx(1.7) and both["R_err_raw"] > res["R_err_raw"]
 
 
+# ------------------------------------------------------------- pairs along a line, by n
+def _gamma_samples(rng, k, theta, n_values, blocks=8, size=20_000):
+    """Samples of W_n for each n: Gamma(n k, theta) (the sum of n independent Gamma(k,
+    theta) cells: 1/X = 1/theta at every n), with random blocks."""
+    ns, bs, ws = [], [], []
+    for n in n_values:
+        ns.append(np.full(size, n))
+        bs.append(rng.integers(0, blocks, size))
+        ws.append(rng.gamma(n * k, theta, size))
+    return tuple(np.concatenate(a) for a in (ns, bs, ws))
+
+
+def test_pairs_along_a_line_recover_the_known_differences_at_every_n():
+    """Three packings of one line whose cells are Gamma(k, theta_i): Omega(W_n) is the same
+    and 1/X_i = 1/theta_i at every n. An equation of state carrying the same 1/X gives
+    R = 1 within its error at each n, and the Gaussian value differs at n = 1 (the
+    single-cell histograms are far from Gaussian for k = 4)."""
+    rng = np.random.default_rng(21)
+    k = 4.0
+    phis = np.array([0.600, 0.605, 0.610])
+    thetas = 1.0 / (phis * k)  # <W_1> = k theta = 1/phi
+    samples = {f"p{i}": _gamma_samples(rng, k, t, [1, 8, 64]) for i, t in enumerate(thetas)}
+    packings = pd.DataFrame({"sp": list(samples), "mu": 0.3, "phi": phis})
+    grid = np.linspace(0.59, 0.62, 31)
+    inv_x = np.interp(grid, phis, 1.0 / thetas)  # the truth, linear between the packings
+    eos = pd.DataFrame({"mu": 0.3, "phi": grid, "X": 1.0 / inv_x, "X_err": 0.0})
+    settings = {"bins": 30, "min_count": 10, "z_max": 2.0}
+    table, summary = oh.OverlappingHistograms(settings).compute(samples, packings, eos)
+    assert list(table.columns) == oh.PAIR_COLUMNS
+    assert sorted(table["n"].unique()) == [1, 8, 64] and len(table) == 6
+    truth = 1.0 / thetas[1:] - 1.0 / thetas[:-1]
+    for n, t in table.groupby("n"):
+        np.testing.assert_allclose(t["delta_inv_x_eq1"], truth, rtol=1e-9)
+        pulls = (t["delta_inv_x"] - truth) / t["delta_inv_x_err"]
+        assert np.all(np.abs(pulls) < 4), (n, pulls)
+        r = summary["by_n"][str(n)]["frictional"]
+        assert abs(r["R"] - 1.0) < 3 * r["R_err"] and r["n_pairs"] == 2
+    assert summary["n"] == 64 and summary["frictional"] == summary["by_n"]["64"]["frictional"]
+    # the Gaussian value n (1/phi2 - 1/phi1)/var(W_n) is k theta... / (n k theta^2): for
+    # Gamma cells it equals 1/theta1 - 1/theta2 only to first order; at n = 64 close
+    big = table[table["n"] == 64]
+    np.testing.assert_allclose(big["delta_inv_x_gauss"], truth, rtol=0.05)
+
+
+def test_a_line_whose_eq1_is_wrong_by_a_factor_two_fails():
+    """The comparison can fail: an equation of state with 1/X twice the truth gives R = 0.5
+    and pairs outside z_max."""
+    rng = np.random.default_rng(22)
+    k, phis = 6.0, np.array([0.58, 0.59, 0.60])
+    thetas = 1.0 / (phis * k)
+    samples = {f"p{i}": _gamma_samples(rng, k, t, [8], size=50_000) for i, t in enumerate(thetas)}
+    packings = pd.DataFrame({"sp": list(samples), "mu": 1.0, "phi": phis})
+    eos = pd.DataFrame({"mu": 1.0, "phi": phis, "X": thetas / 2.0, "X_err": 0.0})
+    _, summary = oh.OverlappingHistograms({"bins": 30, "min_count": 10, "z_max": 2.0}).compute(
+        samples, packings, eos
+    )
+    r = summary["frictional"]
+    assert abs(r["R"] - 0.5) < 3 * r["R_err"] and r["n_within"] == 0
+
+
+def test_eq1_difference_interpolates_inverse_compactivity_with_relative_errors():
+    phi = np.array([0.55, 0.58, 0.61])
+    X = np.array([np.inf, 2.0, 1.0])
+    d, stat, sys = oh.eq1_difference(phi, X, 0.1 * X, 0.2 * X, 0.61, 0.58)
+    assert d == pytest.approx(0.5)
+    assert stat == pytest.approx(0.05) and sys == pytest.approx(0.1)
+
+
 # --------------------------------------------------------------------------- the step
 TINY = __import__("pathlib").Path(__file__).parents[1] / "data" / "packing_tiny"
 
 
 @pytest.mark.skipif(not (TINY / "final.dump").exists(), reason="tests/data/packing_tiny missing")
 def test_step_on_the_tiny_packing(tmp_path):
-    """The tiny real packing's cell histogram (step kgamma) against itself gives 0, and
-    against its copy with every cell 3 % larger (a looser packing of the same shape) a
-    positive 1/X1 - 1/X2; Eq. (1)'s difference is read off the line's grid."""
+    """The tiny real packing's W_n samples (step fluctuations' core) against themselves give
+    0 at every n, and against a copy with every cluster 3 % larger (a looser packing of the
+    same shape) a positive 1/X1 - 1/X2; Eq. (1)'s difference is read off the line's grid."""
     from analysis.campaign import validate_config
-    from analysis.io import atomic_write_json
-    from analysis.steps.kgamma import kgamma
-    from analysis.steps.overlapping_histograms import COLUMNS, overlapping_histograms
+    from analysis.fluctuations import PackingFluctuations
+    from analysis.io import atomic_write_csv, atomic_write_json, read_packing
+    from analysis.steps.overlapping_histograms import overlapping_histograms
 
-    cfg = validate_config({"sweep": {"N": 250}})["kgamma"]
-    ktab, khist = tmp_path / "k.csv", tmp_path / "h.csv"
-    kgamma([TINY / "final.dump"], [TINY / "summary.json"], ktab, khist, cfg)
-    k, h = pd.read_csv(ktab), pd.read_csv(khist)
-    row = k.iloc[0]
-    same = row.copy()
-    same["sp"], same["seed"] = "copy", 8
-    loose = row.copy()
-    loose["sp"], loose["seed"], loose["phi"] = "loose", 9, row["phi"] / 1.03
-    # every cell 3 % larger: x = (V - V_min)/(<V> - V_min) is unchanged by V -> V_min +
-    # (V - V_min) s with <V> -> V_min + (<V> - V_min) s
-    loose["V_mean"] = cfg["v_min_fixed"] + (row["V_mean"] - cfg["v_min_fixed"]) * 1.03
-    k = pd.DataFrame([row, same, loose])
-    h = pd.concat([h, h.assign(sp="copy"), h.assign(sp="loose")], ignore_index=True)
-    k.to_csv(ktab, index=False)
-    h.to_csv(khist, index=False)
-    phi = np.linspace(0.55, 0.64, 10)
-    inv_x = 50.0 * (phi - 0.55)  # X = inf at phi_RLP = 0.55
-    X = np.divide(1.0, inv_x, out=np.full_like(phi, np.inf), where=inv_x > 0)
-    eos_df = pd.DataFrame({"mu": row["mu"], "phi": phi, "X": X, "X_err": 0.0, "X_sys": 0.0})
+    cfg = validate_config({"sweep": {"N": 250}})
+    result = PackingFluctuations(cfg["fluctuations"]).compute(read_packing(TINY))
+    samples = pd.DataFrame(result.samples)
+    sizes = sorted(samples["n"].unique())
+    assert sizes == [n for n in cfg["fluctuations"]["histogram_sizes"] if n <= 25]
+    phi = result.record["phi"]
+    paths = []
+    for sp, scale in (("tiny", 1.0), ("copy", 1.0), ("loose", 1.03)):
+        path = tmp_path / sp / "cluster_volumes.csv"
+        path.parent.mkdir()
+        atomic_write_csv(samples.assign(W=samples["W"] * scale), path)
+        paths.append(path)
+    density = tmp_path / "density.csv"
+    atomic_write_csv(pd.DataFrame({"sp": ["tiny", "copy", "loose"], "mu": 0.0,
+                                   "phi": [phi, phi, phi / 1.03]}), density)  # fmt: skip
+    grid = np.linspace(0.55, 0.66, 12)
+    inv_x = 50.0 * (grid - 0.55)  # X = inf at phi_RLP = 0.55
+    X = np.divide(1.0, inv_x, out=np.full_like(grid, np.inf), where=inv_x > 0)
     eos_path, prov = tmp_path / "eos.csv", tmp_path / "eos.csv.provenance.json"
-    eos_df.to_csv(eos_path, index=False)
+    atomic_write_csv(pd.DataFrame({"mu": 0.0, "phi": grid, "X": X, "X_err": 0.0,
+                                   "X_sys": 0.0}), eos_path)  # fmt: skip
     atomic_write_json({"rcp_state": None}, prov)
     table, fig = tmp_path / "oh.csv", tmp_path / "oh.png"
-    overlapping_histograms(khist, ktab, eos_path, prov, table, fig, v_min=cfg["v_min_fixed"],
-                           min_count=5, z_max=2.0)  # fmt: skip
+    overlapping_histograms(paths, density, eos_path, prov, table, fig,
+                           config={"bins": 12, "min_count": 5, "z_max": 2.0})  # fmt: skip
     t = pd.read_csv(table)
-    assert list(t.columns) == COLUMNS and len(t) == 2
-    first = t[t["sp_2"] == "loose"].iloc[0]  # the looser packing against the tiny one
-    assert first["delta_inv_x"] > 0 and first["delta_inv_x_err"] > 0 and first["n_bins"] >= 3
-    assert first["delta_inv_x_eq1"] == pytest.approx(50.0 * (first["phi_1"] - first["phi_2"]))
-    twin = t[t["sp_2"] != "loose"].iloc[0]
-    assert twin["delta_inv_x"] == pytest.approx(0.0, abs=1e-9)
+    assert list(t.columns) == oh.PAIR_COLUMNS and len(t) == 2 * len(sizes)
+    loose = t[t["sp_2"] == "loose"]
+    assert np.all(loose["delta_inv_x"] > 0) and np.all(loose["delta_inv_x_err"] > 0)
+    np.testing.assert_allclose(loose["delta_inv_x_eq1"], 50.0 * (phi - phi / 1.03))
+    twin = t[t["sp_2"] != "loose"]
+    np.testing.assert_allclose(twin["delta_inv_x"], 0.0, atol=1e-9)
     assert fig.stat().st_size > 10_000

@@ -207,7 +207,7 @@ def results(tmp_path_factory):
     section = {"n_max_fraction": 0.2, "n_lo": 4}
     cfg = validate_config({"sweep": {"N": 250}, "fluctuations": section})["fluctuations"]
     fluctuations(pk / "final.dump", pk / "contacts.dump", char, fl / "clusters.csv",
-                 fl / "density.json", cfg)  # fmt: skip
+                 fl / "density.json", fl / "cluster_volumes.csv", cfg)  # fmt: skip
     hom = root / "homogeneity" / SP / "homogeneity.json"
     homogeneity(pk / "final.dump", pk / "contacts.dump", char, fl / "density.json", hom)
     packings_table([char], root / "tables" / "packings.csv", homogeneity=[hom])

@@ -124,8 +124,14 @@ rule fig1d:
 
 rule overlapping_histograms:
     input:
-        histograms=f"{RESULTS}/tables/kgamma_histograms.csv",
-        kgamma=f"{RESULTS}/tables/kgamma.csv",
+        **with_checksums(
+            {
+                "cluster_volumes": expand(
+                    f"{RESULTS}/fluctuations/{{sp}}/cluster_volumes.csv",
+                    sp=STATE_POINTS,
+                ),
+            }
+        ),
         equation_of_state=rules.equation_of_state.output.table,
         eos_provenance=rules.equation_of_state.output.provenance,
         fluctuation_density=f"{RESULTS}/tables/fluctuation_density.csv",
@@ -147,8 +153,6 @@ rule overlapping_histograms:
     conda:
         "../envs/jammed.yaml"
     params:
-        v_min=config["kgamma"]["v_min_fixed"],
-        min_count=config["overlapping_histograms"]["min_count"],
-        z_max=config["overlapping_histograms"]["z_max"],
+        config=config["overlapping_histograms"],
     script:
         "../scripts/overlapping_histograms.py"

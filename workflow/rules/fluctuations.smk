@@ -10,6 +10,7 @@ rule fluctuations:
     output:
         clusters=f"{RESULTS}/fluctuations/{{sp}}/clusters.csv",
         record=f"{RESULTS}/fluctuations/{{sp}}/density.json",
+        cluster_volumes=f"{RESULTS}/fluctuations/{{sp}}/cluster_volumes.csv",
     log:
         f"{RESULTS}/logs/fluctuations/{{sp}}.log",
     benchmark:

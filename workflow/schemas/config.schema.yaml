@@ -798,6 +798,21 @@ properties:
         description: >
           Geometric contact (surface gap <= gap_tol d) for a packing that comes without
           contacts.
+      histogram_sizes:
+        type: array
+        minItems: 1
+        maxItems: 20
+        uniqueItems: true
+        items:
+          type: integer
+          minimum: 1
+          maximum: 100000
+        default: [1, 8, 27, 64, 216]
+        description: >
+          Cluster sizes n whose volumes W_n (every seed's n-cluster, with its block) are kept
+          in cluster_volumes.csv for the overlapping histograms of W_n (rule
+          overlapping_histograms); sizes above n_max are skipped. From one cell to ~200
+          grains, the subsystem of McNamara et al. (PRE 80, 031301, 2009).
       color_by:
         type: string
         enum: [Z, mu]
@@ -854,9 +869,18 @@ properties:
     description: >
       A second estimator of the compactivity (rule overlapping_histograms;
       analysis/histograms.py, McNamara et al., PRE 80, 031301, 2009): for neighbouring
-      packings of one Z(mu) line, the slope of ln[P(W|X1)/P(W|X2)] against the single-cell
-      volume W is -(1/X1 - 1/X2)/lambda, compared with Eq. (1)'s difference.
+      packings of one Z(mu) line, the slope of ln[P(W_n|X1)/P(W_n|X2)] against the volume
+      W_n of an n-cluster (n in fluctuations.histogram_sizes) is -(1/X1 - 1/X2)/lambda,
+      compared with Eq. (1)'s difference.
     properties:
+      bins:
+        type: integer
+        minimum: 5
+        maximum: 1000
+        default: 40
+        description: >
+          Equal bins of W_n over the range both packings of a pair reach (the fit uses those
+          where both counts reach min_count).
       min_count:
         type: number
         minimum: 1

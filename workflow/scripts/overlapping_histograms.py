@@ -1,5 +1,5 @@
 """Rule `overlapping_histograms`: 1/X differences of neighbouring packings from the ratio of
-their cell-volume histograms, against Eq. (1)'s."""
+their histograms of the cluster volume W_n, against Eq. (1)'s."""
 
 from analysis.steps import redirect_log, step_inputs
 from analysis.steps.overlapping_histograms import overlapping_histograms
