@@ -27,6 +27,7 @@ With ``jamming_point.enabled: false`` the record holds NaNs and LAMMPS is not ru
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
 import os
@@ -38,7 +39,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from analysis.io import atomic_write_csv, atomic_write_json, read_json, read_lammps_dump, versions
+from analysis.io import (
+    atomic_write_csv,
+    atomic_write_json,
+    read_json,
+    read_lammps_dump,
+    versions,
+    write_stamp,
+)
 from analysis.jamming_point import jamming_bracket
 from analysis.jamming_point import jamming_point as fit_jamming_point
 from analysis.packing import coordination, coordination_rules, force_carrying
@@ -46,6 +54,10 @@ from analysis.packing import coordination, coordination_rules, force_carrying
 log = logging.getLogger("analysis.steps.jamming_point")
 
 DECK = Path(__file__).resolve().parents[2] / "lammps_inputs" / "jamming_point.in"
+#: Most LAMMPS runs a ladder's bisections add (each halves an unjamming dilation, from at
+#: most max_dphi ~ 2e-3 down to bisect_dphi = 1e-4: about 5; the deck's max_rungs also
+#: bounds them).
+MAX_BISECTIONS = 20
 #: Z columns of the ladder: the packing's own rule, then both rules.
 Z_COLUMNS = ("Z", "Z_rattler2", "Z_rattler4")
 #: What packings.csv takes from the record.
@@ -108,7 +120,8 @@ def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
         min_rungs=min_rungs,
     )
     unj = ladder[~ladder["jammed"]]
-    fit["phi_unjammed"] = float(unj["phi"].iloc[0]) if len(unj) else math.nan
+    # the densest rung that unjammed (a bisected ladder has several): the tightest bound
+    fit["phi_unjammed"] = float(unj["phi"].max()) if len(unj) else math.nan
     if not math.isfinite(fit["phi_J"]):
         return _bracketed(fit, sel, ladder)
     # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation
@@ -142,6 +155,35 @@ def _bracketed(fit: dict, sel: pd.DataFrame, ladder: pd.DataFrame) -> dict:
             f"the unjammed one ({fit['phi_unjammed']:.6f})"
         )
     return fit
+
+
+def deck_sha256(deck: Path = DECK) -> str:
+    """sha256 of the ladder deck's text: the ``deck_sha256`` of every jamming_point.json."""
+    return hashlib.sha256(Path(deck).read_text().encode()).hexdigest()
+
+
+def ladder_deck_stamp(results_dir, deck: Path = DECK) -> Path:
+    """``{results_dir}/deck/jamming_point.sha256``, rule jamming_point's input in place of
+    the deck's date (as ``analysis.steps.packing.deck_stamp`` is the packing rule's).
+
+    Rewritten only when the deck's text changes; then dated now if some
+    ``{results_dir}/jamming_point/*/jamming_point.json`` was made with another deck (or
+    names none: made before the records carried it), so that those ladders rerun, else
+    ``STAMP_EPOCH``. Called when the workflow is parsed."""
+    digest = deck_sha256(deck)
+    stamp = Path(results_dir) / "deck" / "jamming_point.sha256"
+
+    def other_deck() -> bool:
+        for path in (Path(results_dir) / "jamming_point").glob("*/jamming_point.json"):
+            try:
+                if read_json(path).get("deck_sha256") != digest:
+                    return True
+            except (OSError, ValueError):
+                return True  # unreadable: let Snakemake decide by date
+        return False
+
+    write_stamp(stamp, f"{digest}  {Path(deck).name}\n", other_deck)
+    return stamp
 
 
 def _nan_record(sp: str, reason: str) -> dict:
@@ -203,25 +245,36 @@ def jamming_point(
         "p_floor": settings["p_floor"],
         "rungs_per_decade": settings["rungs_per_decade"],
     }
-    cmd = lammps_command(deck_vars, {**lammps, "mpi_ranks": 1}, Path("jamming_point.in"), {})
-    cmd += ["-log", "log.lammps", "-screen", "none"]
     env = dict(os.environ, OMP_NUM_THREADS=str(lammps["omp_threads"]))
     t0 = time.time()
-    rc = run_lammps(cmd, env, work)
+    # The ladder, and each bisection the deck asks for (bisect.txt: the -var values of a
+    # run resumed from the last jammed rung, jammed.restart), one LAMMPS run each.
+    resume: dict[str, str] = {}
+    for run in range(int(MAX_BISECTIONS) + 1):
+        run_vars = {**deck_vars, **resume}
+        cmd = lammps_command(run_vars, {**lammps, "mpi_ranks": 1}, Path("jamming_point.in"), {})
+        cmd += ["-log", f"log.{run}.lammps", "-screen", "none"]
+        rc = run_lammps(cmd, env, work)
+        log_file = work / f"log.{run}.lammps"
+        text = log_file.read_text(errors="replace") if log_file.is_file() else ""
+        if rc != 0:
+            raise JammingPointFailed(
+                f"{sp}: jamming_point.in exited with status {rc} (log: {log_file})"
+            )
+        if "Unused restart file" in text:
+            # the contact history of the restart was not attached to the pair style
+            raise JammingPointFailed(
+                f"{sp}: LAMMPS did not restore the tangential contact history of "
+                f"{run_vars['restart_file']} (fix NEIGH_HISTORY id mismatch, see {log_file})"
+            )
+        bisect = work / "bisect.txt"
+        if not bisect.is_file():
+            break
+        words = bisect.read_text().split()
+        bisect.unlink()
+        resume = dict(zip(words[::2], words[1::2], strict=True))
+        resume["restart_file"] = "jammed.restart"
     wall = time.time() - t0
-    text = (
-        (work / "log.lammps").read_text(errors="replace") if (work / "log.lammps").is_file() else ""
-    )
-    if rc != 0:
-        raise JammingPointFailed(
-            f"{sp}: jamming_point.in exited with status {rc} (log: {work}/log.lammps)"
-        )
-    if "Unused restart file" in text:
-        # the contact history of the restart was not attached to the pair style
-        raise JammingPointFailed(
-            f"{sp}: LAMMPS did not restore the tangential contact history of {restart} "
-            f"(fix NEIGH_HISTORY id mismatch, see {work}/log.lammps)"
-        )
     table = read_ladder(
         work, n, criteria["force_tol"], criteria["min_contacts"], settings["p_floor"]
     )
@@ -231,6 +284,7 @@ def jamming_point(
         **fit,
         "jamming_point_wall_s": wall,
         "md_steps": int(table["step"].max() - table["step"].min()),
+        "deck_sha256": deck_sha256(deck),
         "settings": dict(settings),
         "criteria": dict(criteria),
         "versions": versions(),

@@ -226,3 +226,57 @@ def test_a_ladder_whose_first_dilation_unjams_brackets_phi_J_from_its_top_rung()
     assert fit["phi_J"] == pytest.approx((0.63928 + 0.63758) / 2, abs=1e-12)
     assert fit["phi_J_sys"] == pytest.approx(0.00085, rel=1e-6) and "top rung" in fit["method"]
     assert np.isnan(fit["Z_J"])
+
+
+def test_an_unjamming_dilation_is_bisected_back_from_the_last_jammed_rung(plain, tmp_path):
+    """The tiny packing's ladder with every unloading step 30 times its Hertz estimate (capped
+    at max_dphi): each dilation overshoots into the unjammed state. The deck reads the last
+    jammed rung's restart again and halves the dilation until the jammed and unjammed rungs
+    are at most bisect_dphi = 1e-4 apart, so phi_J is bracketed to that step."""
+    cfg, sp_id, s, out = plain
+    deck = tmp_path / "jamming_point.in"
+    text = (ROOT / "lammps_inputs" / "jamming_point.in").read_text()
+    assert "variable unload_fraction index 0.6 " in text
+    deck.write_text(text.replace("variable unload_fraction index 0.6 ",
+                                 "variable unload_fraction index 30 "))  # fmt: skip
+    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
+    rec = jamming_point_step(
+        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
+        tmp_path / "ladder.csv", sp=sp_id, settings=copy.deepcopy(cfg["jamming_point"]),
+        criteria=crit, lammps=cfg["lammps"], work_dir=tmp_path / "work", deck=deck,
+    )  # fmt: skip
+    lad = pd.read_csv(tmp_path / "ladder.csv")
+    unload = lad[lad["branch"] == "unload"]
+    unjammed, jammed = unload[~unload["jammed"]], unload[unload["jammed"]]
+    # at least one overshoot was undone: a jammed rung after an unjammed one, denser than it
+    first_unjammed = unjammed.index[0]
+    after = lad.loc[first_unjammed + 1 :]
+    assert len(unjammed) >= 1 and after["jammed"].any()
+    assert after[after["jammed"]]["phi"].iloc[0] > lad.loc[first_unjammed, "phi"]
+    # the ladder ends on an unjammed rung within bisect_dphi of the lowest jammed rung
+    # (or at p_stop); phi_J is bracketed there, above the densest unjammed rung
+    lowest = min(jammed["phi"].min(), lad[lad["jammed"]]["phi"].min())
+    assert rec["phi_unjammed"] == pytest.approx(unjammed["phi"].max())
+    assert lowest - rec["phi_unjammed"] <= 1e-4 + 1e-9 or unload["pstar"].min() <= 1e-7
+    assert rec["phi_unjammed"] - 1e-9 <= rec["phi_J"] <= lowest + 1e-9
+
+
+def test_a_ladder_deck_edit_reruns_the_ladders_made_with_the_old_deck(tmp_path):
+    """Rule jamming_point's deck input is a content stamp: written at the epoch when nothing
+    is out of date (a fresh clone reruns nothing), dated now when a ladder was made with
+    another deck (Snakemake then reruns it)."""
+    import time
+
+    from analysis.io import STAMP_EPOCH, atomic_write_json
+    from analysis.steps.jamming_point import DECK, deck_sha256, ladder_deck_stamp
+
+    deck, res = tmp_path / "jamming_point.in", tmp_path / "results"
+    deck.write_text(DECK.read_text())
+    assert ladder_deck_stamp(res, deck).stat().st_mtime == STAMP_EPOCH
+    atomic_write_json({"deck_sha256": deck_sha256(deck)}, res / "jamming_point" / "a" /
+                      "jamming_point.json")  # fmt: skip
+    assert ladder_deck_stamp(res, deck).stat().st_mtime == STAMP_EPOCH  # same text: kept
+    deck.write_text(deck.read_text() + "# an edit\n")
+    stamp = ladder_deck_stamp(res, deck)
+    assert stamp.stat().st_mtime > time.time() - 60
+    assert stamp.read_text().split()[0] == deck_sha256(deck)

@@ -2,6 +2,7 @@
 
 from analysis.campaign import check_programs, gas_id, gas_params
 from analysis.steps.characterise import characterise_criteria
+from analysis.steps.jamming_point import ladder_deck_stamp
 from analysis.steps.packing import deck_stamp, gas_stamp, params_stamp
 
 #: The LAMMPS deck of a packing; the include it reads (gas_agitate.in) sits beside it.
@@ -11,6 +12,7 @@ GAS_DECK = Path(workflow.basedir) / "lammps_inputs" / "gas.in"
 #: The deck's sha256, rewritten only when the deck changes: packings rerun after an edit of
 #: the deck, not after a fresh clone (analysis.steps.packing.deck_stamp).
 DECK_STAMP = str(deck_stamp(RESULTS, DECK))
+LADDER_DECK_STAMP = str(ladder_deck_stamp(RESULTS))
 #: The gas of each state point, and what each gas is made from: one gas per (N, phi_i,
 #: seed, gas settings), shared by every mu and Gamma.
 GAS_OF = {sp: gas_id(config, SWEEP[sp]) for sp in SWEEP}
@@ -135,7 +137,9 @@ rule jamming_point:
     input:
         restart=f"{RESULTS}/packing/{{sp}}/final.restart",
         summary=f"{RESULTS}/packing/{{sp}}/summary.json",
-        deck=ancient(str(Path(workflow.basedir) / "lammps_inputs" / "jamming_point.in")),
+        # the ladder deck's content stamp: a deck edit reruns the ladders made with the old
+        # deck (analysis.steps.jamming_point.ladder_deck_stamp)
+        deck_stamp=LADDER_DECK_STAMP,
     output:
         record=f"{RESULTS}/jamming_point/{{sp}}/jamming_point.json",
         ladder=f"{RESULTS}/jamming_point/{{sp}}/ladder.csv",
