@@ -32,26 +32,60 @@ Too few rungs for a fit (the packing unjams within one or two rungs of its own p
 phi_J is bracketed instead (``jamming_bracket``), between the lowest jammed rung and the
 rung that unjammed, as a bisection would bracket it; Z_J is then not defined (NaN).
 Units: phi, Z dimensionless; p* = p/G.
+
+The ladder as a whole (``rung_coordination``, ``fit_ladder``, ``ladder_record``)
+-------------------------------------------------------------------------------
+- Z of a rung (``rung_coordination``): from its contact dump, each pair once, the
+  force-carrying contacts (f_n > force_tol <f_n>, ``analysis.packing.force_carrying``), Z
+  after rattler removal under the packing's own rule (``min_contacts``) and under both rules
+  of ``analysis.packing.RATTLER_RULES`` (``Z_COLUMNS``).
+- The fits (``fit_ladder``): ``jamming_point`` over the settled, jammed unloading rungs; the
+  unjammed bound ``phi_unjammed`` = phi of the first rung with p* < p_floor (NaN if none).
+  An extrapolated phi_J below it has the gap phi_unjammed - phi_J added to ``phi_J_sys``
+  (phi_J_sys = max(phi_J_sys, gap)); with too few rungs phi_J is bracketed
+  (``jamming_bracket``) between the lowest jammed unloading rung, or the top loading rung
+  when the first dilation already unjammed, and ``phi_unjammed``.
+- The record (``ladder_record``): ``sp``, the fits, ``jamming_point_wall_s``, ``md_steps``
+  (MD steps from the first rung to the last), the settings and criteria; ``nan_record`` when
+  the ladder is not run. ``JAMMING_POINT_COLUMNS`` are the keys packings.csv takes from it.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from scipy import optimize
 
+from analysis.packing import coordination, coordination_rules, force_carrying
+
 __all__ = [
     "HERTZ_PHI_EXPONENT",
     "HERTZ_Z_EXPONENT",
+    "Z_COLUMNS",
+    "JAMMING_POINT_COLUMNS",
     "power_law_limit",
     "jamming_point",
     "jamming_bracket",
+    "rung_coordination",
+    "fit_ladder",
+    "ladder_record",
+    "nan_record",
 ]
 
 #: phi - phi_J ~ p^(2/3) and Z - Z_J ~ p^(1/3): Hertz contacts, force ~ overlap^(3/2).
 HERTZ_PHI_EXPONENT = 2.0 / 3.0
 HERTZ_Z_EXPONENT = 1.0 / 3.0
+#: Z columns of the ladder: the packing's own rattler rule, then both rules.
+Z_COLUMNS = ("Z", "Z_rattler2", "Z_rattler4")
+#: What packings.csv takes from the record.
+JAMMING_POINT_COLUMNS = [
+    "phi_J", "phi_J_err", "phi_J_sys", "phi_J_free", "phi_exponent_free",
+    "Z_J", "Z_J_err", "Z_J_sys", "Z_rattler2_J", "Z_rattler2_J_err",
+    "Z_rattler4_J", "Z_rattler4_J_err", "phi_unjammed", "n_rungs", "jamming_point_wall_s",
+]  # fmt: skip
 
 
 def _linear_limit(u: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
@@ -166,3 +200,124 @@ def jamming_bracket(phi_jammed: float, phi_unjammed: float) -> dict:
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
         return {"phi_J": math.nan, "phi_J_sys": math.nan}
     return {"phi_J": 0.5 * (lo + hi), "phi_J_sys": 0.5 * (hi - lo)}
+
+
+def rung_coordination(
+    ids, normal_force, n_particles: int, force_tol: float, min_contacts: int
+) -> dict[str, float]:
+    """Z of one rung from its contact dump.
+
+    Parameters
+    ----------
+    ids : (m, 2) atom ids 1..N of the dumped pairs (a pair may appear twice, in either
+        order: it is counted once, at its first appearance).
+    normal_force : (m,) their normal forces f_n (any unit: only f_n / <f_n> enters).
+    n_particles : N; force_tol : a contact carries force when f_n > force_tol <f_n>;
+    min_contacts : the packing's rattler rule.
+
+    Returns ``n_contacts`` (force-carrying pairs), ``Z`` (the packing's rule),
+    ``Z_rattler2``, ``Z_rattler4``. Raises ``ValueError`` for an id outside 1..N.
+    """
+    ids = np.asarray(ids)
+    if len(ids) == 0:
+        pairs, fn = np.zeros((0, 2), dtype=np.int64), np.zeros(0)
+    else:
+        pairs = np.sort(ids.astype(np.int64) - 1, axis=1)
+        fn = np.asarray(normal_force, dtype=float)
+        if pairs.min() < 0 or pairs.max() >= n_particles:
+            raise ValueError(f"atom ids outside 1..{n_particles}")
+        _, first = np.unique(pairs, axis=0, return_index=True)
+        first = np.sort(first)
+        pairs, fn = pairs[first], fn[first]
+    carrying = force_carrying(pairs, fn, force_tol)
+    rules = coordination_rules(carrying, n_particles)
+    return {
+        "n_contacts": len(carrying),
+        "Z": coordination(carrying, n_particles, min_contacts)["Z"],
+        "Z_rattler2": rules["Z_rattler2"],
+        "Z_rattler4": rules["Z_rattler4"],
+    }
+
+
+def fit_ladder(ladder: Mapping[str, Any], min_rungs: int) -> dict:
+    """The Hertz fits over the settled, jammed unloading rungs, and the unjammed bound.
+
+    ladder : {column: (rungs,) array} in rung order (a DataFrame is such a mapping) with
+        ``branch`` (load | unload), ``pstar``, ``phi``, ``settled``, ``jammed`` (bool) and
+        ``Z_COLUMNS``. Returns the dict of ``jamming_point`` with ``phi_unjammed``, the
+        unjammed gap or the bracket applied (module docstring; ``method`` says which).
+    """
+    phi = np.asarray(ladder["phi"])
+    settled = np.asarray(ladder["settled"], dtype=bool)
+    jammed = np.asarray(ladder["jammed"], dtype=bool)
+    branch = np.asarray(ladder["branch"])
+    sel = (branch == "unload") & settled & jammed
+    fit = jamming_point(
+        np.asarray(ladder["pstar"])[sel],
+        phi[sel],
+        {k: np.asarray(ladder[k])[sel] for k in Z_COLUMNS},
+        min_rungs=min_rungs,
+    )
+    unjammed = phi[~jammed]
+    fit["phi_unjammed"] = float(unjammed[0]) if len(unjammed) else math.nan
+    if not math.isfinite(fit["phi_J"]):
+        return _bracketed(fit, phi[sel], phi[(branch == "load") & settled & jammed])
+    # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation
+    # that does (the approach to p = 0 of a frictional packing is not Hertzian all the way)
+    # has the gap added to its systematic, and the method says so.
+    gap = fit["phi_unjammed"] - fit["phi_J"]
+    if math.isfinite(gap) and gap > 0:
+        fit["phi_J_sys"] = max(fit["phi_J_sys"] if math.isfinite(fit["phi_J_sys"]) else 0.0, gap)
+        fit["method"] += (
+            f"; the extrapolation lies {gap:.2g} below the phi where the ladder unjammed "
+            f"({fit['phi_unjammed']:.6f}): that gap is in phi_J_sys"
+        )
+    return fit
+
+
+def _bracketed(fit: dict, phi_sel: np.ndarray, phi_top: np.ndarray) -> dict:
+    """Too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined. The
+    upper bound is the lowest jammed unloading rung (phi ``phi_sel``), or, when the first
+    dilation from the top of the ladder already unjammed, that top rung (the last of the
+    settled, jammed loading rungs ``phi_top``: the state it was dilated from); the lower
+    bound is ``phi_unjammed``. ``fit`` unchanged when neither exists."""
+    upper = phi_sel if len(phi_sel) else phi_top[-1:]
+    if not len(upper):
+        return fit
+    bracket = jamming_bracket(float(upper.min()), fit["phi_unjammed"])
+    if math.isfinite(bracket["phi_J"]):
+        fit.update(bracket)
+        fit["method"] += (
+            f"; phi_J bracketed between the lowest jammed "
+            f"{'unloading' if len(phi_sel) else 'top'} rung ({upper.min():.6f}) and "
+            f"the unjammed one ({fit['phi_unjammed']:.6f})"
+        )
+    return fit
+
+
+def ladder_record(
+    sp: str,
+    ladder: Mapping[str, Any],
+    *,
+    min_rungs: int,
+    wall_s: float,
+    settings: Mapping[str, Any],
+    criteria: Mapping[str, Any],
+) -> dict:
+    """The ``jamming_point.json`` record of one ladder (without ``versions``, the step's):
+    ``sp``, ``fit_ladder``, ``jamming_point_wall_s`` (wall_s, seconds), ``md_steps`` (the
+    span of the ladder's ``step`` column), ``settings`` and ``criteria`` (copies)."""
+    step = np.asarray(ladder["step"])
+    return {
+        "sp": sp,
+        **fit_ladder(ladder, min_rungs),
+        "jamming_point_wall_s": wall_s,
+        "md_steps": int(step.max() - step.min()),
+        "settings": dict(settings),
+        "criteria": dict(criteria),
+    }
+
+
+def nan_record(sp: str, reason: str) -> dict:
+    """The record of a ladder not run: ``JAMMING_POINT_COLUMNS`` NaN, ``method`` = reason."""
+    return {"sp": sp, **{c: math.nan for c in JAMMING_POINT_COLUMNS}, "method": reason}

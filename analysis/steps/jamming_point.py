@@ -15,12 +15,15 @@ Outputs
   ``pstar``, ``estar``, ``fstar``, ``step``, ``settled`` (at rest by the jamming criteria),
   ``jammed`` (p* >= p_floor), ``n_contacts`` (force-carrying), ``Z``, ``Z_rattler2``,
   ``Z_rattler4``.
-- ``jamming_point.json``: ``sp``, the fits of ``analysis.jamming_point.jamming_point`` over
+- ``jamming_point.json``: ``analysis.jamming_point.ladder_record``: ``sp``, the fits over
   the settled, jammed unloading rungs (``phi_J``, ``phi_J_err``, ``phi_J_sys``,
   ``phi_J_free``, ``phi_exponent_free``, ``Z_J``..., ``Z_rattler4_J``...), the unjammed
   bound ``phi_unjammed`` (the rung that unjammed, NaN if none; an extrapolated phi_J below
-  it has the gap added to ``phi_J_sys``), ``wall_time_s`` (LAMMPS
-  ladder), ``md_steps`` and the settings.
+  it has the gap added to ``phi_J_sys``), ``jamming_point_wall_s`` (LAMMPS ladder),
+  ``md_steps``, the settings and criteria, and ``versions``.
+
+Z of a rung, the fits and the record are the core's (``analysis.jamming_point``); this
+step runs LAMMPS, reads the rungs and writes.
 
 With ``jamming_point.enabled: false`` the record holds NaNs and LAMMPS is not run.
 """
@@ -28,32 +31,20 @@ With ``jamming_point.enabled: false`` the record holds NaNs and LAMMPS is not ru
 from __future__ import annotations
 
 import logging
-import math
 import os
 import shutil
 import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from analysis.io import atomic_write_csv, atomic_write_json, read_json, read_lammps_dump, versions
-from analysis.jamming_point import jamming_bracket
-from analysis.jamming_point import jamming_point as fit_jamming_point
-from analysis.packing import coordination, coordination_rules, force_carrying
+from analysis.jamming_point import ladder_record, nan_record, rung_coordination
 
 log = logging.getLogger("analysis.steps.jamming_point")
 
 DECK = Path(__file__).resolve().parents[2] / "lammps_inputs" / "jamming_point.in"
-#: Z columns of the ladder: the packing's own rule, then both rules.
-Z_COLUMNS = ("Z", "Z_rattler2", "Z_rattler4")
-#: What packings.csv takes from the record.
-JAMMING_POINT_COLUMNS = [
-    "phi_J", "phi_J_err", "phi_J_sys", "phi_J_free", "phi_exponent_free",
-    "Z_J", "Z_J_err", "Z_J_sys", "Z_rattler2_J", "Z_rattler2_J_err",
-    "Z_rattler4_J", "Z_rattler4_J_err", "phi_unjammed", "n_rungs", "jamming_point_wall_s",
-]  # fmt: skip
 
 
 class JammingPointFailed(RuntimeError):
@@ -61,26 +52,14 @@ class JammingPointFailed(RuntimeError):
 
 
 def ladder_z(contacts_dump, n_particles: int, force_tol: float, min_contacts: int) -> dict:
-    """Z of one rung's contact dump (ids 1..N): the packing's rule and both rules."""
+    """Z of one rung's contact dump (ids 1..N): ``analysis.jamming_point.rung_coordination``."""
     _, con = read_lammps_dump(contacts_dump)
-    if len(con) == 0:
-        pairs, fn = np.zeros((0, 2), dtype=np.int64), np.zeros(0)
-    else:
-        pairs = np.sort(con[["id1", "id2"]].to_numpy().astype(np.int64) - 1, axis=1)
-        fn = con["fn"].to_numpy(dtype=float)
-        if pairs.min() < 0 or pairs.max() >= n_particles:
-            raise JammingPointFailed(f"{contacts_dump}: atom ids outside 1..{n_particles}")
-        _, first = np.unique(pairs, axis=0, return_index=True)
-        first = np.sort(first)
-        pairs, fn = pairs[first], fn[first]
-    carrying = force_carrying(pairs, fn, force_tol)
-    rules = coordination_rules(carrying, n_particles)
-    return {
-        "n_contacts": len(carrying),
-        "Z": coordination(carrying, n_particles, min_contacts)["Z"],
-        "Z_rattler2": rules["Z_rattler2"],
-        "Z_rattler4": rules["Z_rattler4"],
-    }
+    ids = con[["id1", "id2"]].to_numpy() if len(con) else []
+    fn = con["fn"].to_numpy() if len(con) else []
+    try:
+        return rung_coordination(ids, fn, n_particles, force_tol, min_contacts)
+    except ValueError as err:
+        raise JammingPointFailed(f"{contacts_dump}: {err}") from None
 
 
 def read_ladder(folder, n_particles: int, force_tol: float, min_contacts: int, p_floor: float):
@@ -98,90 +77,14 @@ def read_ladder(folder, n_particles: int, force_tol: float, min_contacts: int, p
     return out
 
 
-def fit_ladder(ladder: pd.DataFrame, min_rungs: int) -> dict:
-    """The Hertz fits over the settled, jammed unloading rungs, and the unjammed bound."""
-    sel = ladder[(ladder["branch"] == "unload") & ladder["settled"] & ladder["jammed"]]
-    fit = fit_jamming_point(
-        sel["pstar"].to_numpy(),
-        sel["phi"].to_numpy(),
-        {k: sel[k].to_numpy() for k in Z_COLUMNS},
-        min_rungs=min_rungs,
-    )
-    unj = ladder[~ladder["jammed"]]
-    fit["phi_unjammed"] = float(unj["phi"].iloc[0]) if len(unj) else math.nan
-    if not math.isfinite(fit["phi_J"]):
-        return _bracketed(fit, sel, ladder)
-    # The packing unjammed at phi_unjammed: phi_J cannot lie below it. A Hertz extrapolation
-    # that does (the approach to p = 0 of a frictional packing is not Hertzian all the way)
-    # has the gap added to its systematic, and the method says so.
-    gap = fit["phi_unjammed"] - fit["phi_J"]
-    if math.isfinite(gap) and gap > 0:
-        fit["phi_J_sys"] = max(fit["phi_J_sys"] if math.isfinite(fit["phi_J_sys"]) else 0.0, gap)
-        fit["method"] += (
-            f"; the extrapolation lies {gap:.2g} below the phi where the ladder unjammed "
-            f"({fit['phi_unjammed']:.6f}): that gap is in phi_J_sys"
-        )
-    return fit
-
-
-def _bracketed(fit: dict, sel: pd.DataFrame, ladder: pd.DataFrame) -> dict:
-    """Too few rungs for the Hertz fit: phi_J bracketed by the ladder, Z_J undefined. The
-    upper bound is the lowest jammed unloading rung (``sel``), or, when the first dilation
-    from the top of the ladder already unjammed, that top rung (the state it was dilated
-    from); the lower bound is ``phi_unjammed``. ``fit`` unchanged when neither exists."""
-    top = ladder[(ladder["branch"] == "load") & ladder["settled"] & ladder["jammed"]]
-    upper = sel if len(sel) else top.tail(1)
-    if not len(upper):
-        return fit
-    bracket = jamming_bracket(float(upper["phi"].min()), fit["phi_unjammed"])
-    if math.isfinite(bracket["phi_J"]):
-        fit.update(bracket)
-        fit["method"] += (
-            f"; phi_J bracketed between the lowest jammed "
-            f"{'unloading' if len(sel) else 'top'} rung ({upper['phi'].min():.6f}) and "
-            f"the unjammed one ({fit['phi_unjammed']:.6f})"
-        )
-    return fit
-
-
-def _nan_record(sp: str, reason: str) -> dict:
-    return {"sp": sp, **{c: math.nan for c in JAMMING_POINT_COLUMNS}, "method": reason}
-
-
-def jamming_point(
-    restart,
-    summary,
-    record,
-    ladder,
-    *,
-    sp: str,
-    settings: dict[str, Any],
-    criteria: dict[str, Any],
-    lammps: dict[str, Any],
-    work_dir,
-    deck: Path = DECK,
-) -> dict:
-    """Step ``jamming_point`` (module docstring). ``settings``: config ``jamming_point``;
-    ``criteria``: rule characterise's (force_tol, min_contacts); ``lammps``: config lammps."""
-    from analysis.steps.packing import lammps_command, run_lammps
-
-    if not settings["enabled"]:
-        rec = _nan_record(sp, "not run (jamming_point.enabled is false)")
-        atomic_write_csv(pd.DataFrame(columns=["rung"]), ladder, {"step": "jamming_point"})
-        atomic_write_json(rec, record)
-        return rec
-    pk = read_json(summary)
+def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
+    """The -var values of jamming_point.in: the packing's deck and contact law (its
+    summary.json ``pk``) and the ladder's settings (config ``jamming_point``)."""
     deck_params, lmp = pk["params"]["deck"], pk["lammps"]
-    n = int(pk["N"])
-    work = Path(work_dir).resolve()
-    shutil.rmtree(work, ignore_errors=True)
-    work.mkdir(parents=True)
-    shutil.copyfile(deck, work / "jamming_point.in")
-    shutil.copyfile(restart, work / "final.restart")
-    deck_vars = {
+    return {
         "restart_file": "final.restart",
         "outdir": ".",
-        "N": n,
+        "N": int(pk["N"]),
         "d": deck_params["d"],
         "G": deck_params["G"],
         "rho": deck_params["rho"],
@@ -203,6 +106,17 @@ def jamming_point(
         "p_floor": settings["p_floor"],
         "rungs_per_decade": settings["rungs_per_decade"],
     }
+
+
+def run_ladder(work: Path, restart, deck_vars: dict, lammps: dict, *, sp: str, deck: Path) -> float:
+    """Run jamming_point.in on ``restart`` in a fresh ``work`` folder; the wall time (s).
+    Raises ``JammingPointFailed`` when LAMMPS fails or did not restore the contact history."""
+    from analysis.steps.packing import lammps_command, run_lammps
+
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    shutil.copyfile(deck, work / "jamming_point.in")
+    shutil.copyfile(restart, work / "final.restart")
     cmd = lammps_command(deck_vars, {**lammps, "mpi_ranks": 1}, Path("jamming_point.in"), {})
     cmd += ["-log", "log.lammps", "-screen", "none"]
     env = dict(os.environ, OMP_NUM_THREADS=str(lammps["omp_threads"]))
@@ -222,19 +136,38 @@ def jamming_point(
             f"{sp}: LAMMPS did not restore the tangential contact history of {restart} "
             f"(fix NEIGH_HISTORY id mismatch, see {work}/log.lammps)"
         )
+    return wall
+
+
+def jamming_point(
+    restart,
+    summary,
+    record,
+    ladder,
+    *,
+    sp: str,
+    settings: dict[str, Any],
+    criteria: dict[str, Any],
+    lammps: dict[str, Any],
+    work_dir,
+    deck: Path = DECK,
+) -> dict:
+    """Step ``jamming_point`` (module docstring). ``settings``: config ``jamming_point``;
+    ``criteria``: rule characterise's (force_tol, min_contacts); ``lammps``: config lammps."""
+    if not settings["enabled"]:
+        rec = nan_record(sp, "not run (jamming_point.enabled is false)")
+        atomic_write_csv(pd.DataFrame(columns=["rung"]), ladder, {"step": "jamming_point"})
+        atomic_write_json(rec, record)
+        return rec
+    pk = read_json(summary)
+    work = Path(work_dir).resolve()
+    wall = run_ladder(work, restart, ladder_variables(pk, settings), lammps, sp=sp, deck=deck)
     table = read_ladder(
-        work, n, criteria["force_tol"], criteria["min_contacts"], settings["p_floor"]
+        work, int(pk["N"]), criteria["force_tol"], criteria["min_contacts"], settings["p_floor"]
     )
-    fit = fit_ladder(table, settings["min_rungs"])
-    rec = {
-        "sp": sp,
-        **fit,
-        "jamming_point_wall_s": wall,
-        "md_steps": int(table["step"].max() - table["step"].min()),
-        "settings": dict(settings),
-        "criteria": dict(criteria),
-        "versions": versions(),
-    }
+    rec = ladder_record(sp, table, min_rungs=settings["min_rungs"], wall_s=wall,
+                        settings=settings, criteria=criteria)  # fmt: skip
+    rec["versions"] = versions()
     atomic_write_csv(table, ladder, {"step": "jamming_point", "sp": sp, "restart": str(restart)})
     atomic_write_json(rec, record)
     shutil.rmtree(work, ignore_errors=True)

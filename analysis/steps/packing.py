@@ -765,7 +765,7 @@ def packings_table(records, table, homogeneity=(), jamming_point=(), homogeneity
         state.
     """
     from analysis.fluctuations import homogeneous
-    from analysis.steps.jamming_point import JAMMING_POINT_COLUMNS
+    from analysis.jamming_point import JAMMING_POINT_COLUMNS
 
     rows = [read_json(f) for f in records]
     df = pd.DataFrame(rows)

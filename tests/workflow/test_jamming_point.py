@@ -15,7 +15,7 @@ import yaml
 from analysis.campaign import packing_params, state_points, validate_config
 from analysis.fluctuations import homogeneous
 from analysis.io import read_lammps_dump
-from analysis.jamming_point import jamming_point, power_law_limit
+from analysis.jamming_point import fit_ladder, jamming_bracket, jamming_point, power_law_limit
 from analysis.packing import coordination_rules
 from analysis.steps.jamming_point import jamming_point as jamming_point_step
 from analysis.steps.packing import packing
@@ -173,8 +173,6 @@ def test_jamming_point_of_a_tiny_frictional_packing(plain, tmp_path):
 
 
 def test_unjamming_above_the_extrapolation_widens_the_systematic():
-    from analysis.steps.jamming_point import fit_ladder
-
     p = np.geomspace(1e-5, 1e-6, 4)
     lad = pd.DataFrame({"branch": "unload", "pstar": np.append(p, 1e-10),
                         "phi": np.append(0.58 + 2 * p ** (2 / 3), 0.5802),
@@ -190,9 +188,6 @@ def test_too_few_rungs_bracket_phi_J_between_the_last_jammed_and_the_unjammed_ru
     """Two settled unloading rungs (a packing that unjams within two rungs of its own
     pressure, as mu = 0.3 at Gamma = 1e-5 from a dilute gas did): no fit, but phi_J lies
     between the lowest jammed rung and the rung that unjammed, and Z_J is undefined."""
-    from analysis.jamming_point import jamming_bracket
-    from analysis.steps.jamming_point import fit_ladder
-
     assert jamming_bracket(0.5745, 0.5743) == pytest.approx({"phi_J": 0.5744, "phi_J_sys": 1e-4})
     assert np.isnan(jamming_bracket(0.5743, 0.5745)["phi_J"])  # unjammed above jammed
     assert np.isnan(jamming_bracket(0.5745, np.nan)["phi_J"])  # never unjammed
@@ -213,8 +208,6 @@ def test_a_ladder_whose_first_dilation_unjams_brackets_phi_J_from_its_top_rung()
     """A frictionless packing that rearranged denser while loaded: the first dilation from
     the top rung unjams it (as mu = 0 at N = 10^4, Gamma = 1e-5 did). phi_J lies between
     the unjammed rung and the top rung it was dilated from."""
-    from analysis.steps.jamming_point import fit_ladder
-
     lad = pd.DataFrame({"branch": ["load", "load", "unload"],
                         "pstar": [3.0e-7, 7.9e-6, 2.0e-10],
                         "phi": [0.63639, 0.63928, 0.63758],
