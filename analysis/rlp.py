@@ -22,19 +22,39 @@ A limit is refused when a packing of the same mu, made by any protocol, is loose
 beyond the errors of both: min(y) < phi_rlp - sigma sqrt(e^2 + s^2), s the seed-to-seed
 scatter of one packing (``refuse_above_looser``, ``packing_scatter``); the row keeps the
 rejected value in ``phi_rlp_fit`` and says so. Units: all dimensionless.
+
+The table ``rlp.csv`` (``rlp_table``)
+-------------------------------------
+For each mu of the packings table, the packings made at that line's lowest phi_i, with the
+compression rate Gamma as the knob (loose end: the smallest Gamma), give ``rlp_limit``. The
+quantity is phi_J (the p -> 0 limit of rule jamming_point, error sqrt(phi_J_err^2 +
+phi_J_sys^2)) when every packing of the line has one, else phi; the refusal compares like
+with like, over every packing of the mu. One row per mu, columns ``RLP_COLUMNS``:
+
+- ``mu``, ``Z`` (mean Z of the packings used), ``phi_i`` (the lowest phi_i of the line);
+- ``phi_rlp``, ``phi_rlp_err`` (statistical), ``phi_rlp_sys`` (0: no exponent is varied);
+- ``rule`` (plateau | beta_free | none) and ``method`` (what it found, or why not);
+- ``quantity`` (phi_J | phi), ``n_packings``, ``n_points`` (knob values used),
+  ``Gamma_min``, ``beta``, ``beta_err``, ``amplitude`` (beta_free only);
+- ``phi_rlp_fit`` (the limit before the refusal), ``phi_loosest`` (the loosest packing of
+  that mu), ``refused``.
 """
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
+import pandas as pd
 from scipy import optimize
 
 __all__ = [
     "knob_points", "plateau", "fit_beta_free", "refuse_above_looser", "packing_scatter",
-    "rlp_limit",
+    "rlp_limit", "rlp_table", "RLP_COLUMNS", "PACKING_COLUMNS",
 ]  # fmt: skip
+
+log = logging.getLogger(__name__)
 
 
 def knob_points(x, y, y_err=None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -233,3 +253,64 @@ def rlp_limit(x, y, y_err=None, y_all=None, *, min_points: int = 3, sigma: float
                            f"a measured looser packing ({loosest:.4f}) beyond {sigma:g} sigma; "
                            + out["method"]))  # fmt: skip
     return out
+
+
+PACKING_COLUMNS = ["mu", "Gamma", "phi_i", "phi", "Z"]
+RLP_COLUMNS = [
+    "mu",
+    "Z",
+    "phi_rlp",
+    "phi_rlp_err",
+    "phi_rlp_sys",
+    "rule",
+    "method",
+    "quantity",
+    "n_packings",
+    "n_points",
+    "Gamma_min",
+    "phi_i",
+    "beta",
+    "beta_err",
+    "amplitude",
+    "phi_rlp_fit",
+    "phi_loosest",
+    "refused",
+]
+
+
+def _quantity(sel: pd.DataFrame) -> tuple[str, np.ndarray, np.ndarray | None]:
+    """phi_J (with its fit and ladder errors) when every packing has one, else phi."""
+    if "phi_J" in sel and np.all(np.isfinite(sel["phi_J"].to_numpy(float))):
+        err = np.hypot(sel.get("phi_J_err", 0.0), sel.get("phi_J_sys", 0.0))
+        err = np.asarray(err, dtype=float)
+        return "phi_J", sel["phi_J"].to_numpy(float), np.where(np.isfinite(err), err, np.nan)
+    return "phi", sel["phi"].to_numpy(float), None
+
+
+def rlp_table(packings: pd.DataFrame, *, min_points, sigma, n_free) -> pd.DataFrame:
+    """``rlp.csv`` from the packings table in memory: one row per mu, ``RLP_COLUMNS``
+    (module docstring). ``packings``: one row per packing with ``PACKING_COLUMNS`` (and
+    ``phi_J``, ``phi_J_err``, ``phi_J_sys`` where measured); ``min_points``, ``sigma``,
+    ``n_free``: those of ``rlp_limit``."""
+    missing = [c for c in PACKING_COLUMNS if c not in packings.columns]
+    if missing:
+        raise ValueError(f"packings table: missing columns {missing}")
+    rows = []
+    for mu, line in packings.groupby("mu", sort=True):
+        phi_i = float(line["phi_i"].min())
+        sel = line[line["phi_i"] == phi_i]
+        quantity, y, y_err = _quantity(sel)
+        # the refusal compares like with like: every packing of the mu, same quantity
+        y_all = line["phi_J" if quantity == "phi_J" else "phi"].to_numpy(float)
+        fit = rlp_limit(sel["Gamma"].to_numpy(float), y, y_err, y_all,
+                        min_points=min_points, sigma=sigma, n_free=n_free)  # fmt: skip
+        rows.append({
+            "mu": float(mu), "Z": float(sel["Z"].mean()), "phi_i": phi_i,
+            "phi_rlp_sys": 0.0 if np.isfinite(fit["phi_rlp"]) else np.nan,
+            "quantity": quantity, "n_packings": int(len(sel)),
+            "Gamma_min": float(sel["Gamma"].min()), **fit,
+        })  # fmt: skip
+        log.info("mu=%g: phi_RLP = %.4f +- %.4f [%s, %s] from %d packings at phi_i=%g; %s",
+                 mu, fit["phi_rlp"], fit["phi_rlp_err"], fit["rule"], quantity, len(sel), phi_i,
+                 fit["method"])  # fmt: skip
+    return pd.DataFrame(rows).reindex(columns=RLP_COLUMNS)

@@ -10,14 +10,16 @@ import pytest
 
 from analysis.campaign import load_schema
 from analysis.rlp import (
+    RLP_COLUMNS,
     fit_beta_free,
     knob_points,
     packing_scatter,
     plateau,
     refuse_above_looser,
     rlp_limit,
+    rlp_table,
 )
-from analysis.steps.rlp import RLP_COLUMNS, rlp, rlp_table
+from analysis.steps.rlp import rlp
 
 #: The rlp_* keys of the equation_of_state section at their schema defaults.
 PROPS = load_schema()["properties"]["equation_of_state"]["properties"]

@@ -1,4 +1,5 @@
-"""The one s(phi_RCP) of Eq. (2): its formula (analysis.eos.s_rcp_estimate) and step s_rcp."""
+"""The one s(phi_RCP) of Eq. (2): its formula (analysis.eos.s_rcp_estimate), its record
+(analysis.s_rcp) and step s_rcp."""
 
 from __future__ import annotations
 
@@ -9,7 +10,8 @@ import pandas as pd
 import pytest
 
 from analysis import eos
-from analysis.steps.s_rcp import read_s_rcp, s_rcp, s_rcp_from_tables
+from analysis.s_rcp import s_rcp_from_tables
+from analysis.steps.s_rcp import read_s_rcp, s_rcp
 
 
 def test_estimate_is_mean_with_larger_of_propagated_and_scatter():
