@@ -199,7 +199,7 @@ def mu0_section(pk: pd.DataFrame, summary: list) -> list[str]:
 
 def rlp_section(rlp: pd.DataFrame, comparison: pd.DataFrame, summary: list) -> list[str]:
     """rlp.csv, and the workflow's own comparison of phi_RLP with the paper's
-    (paper_comparison.csv, analysis.steps.report: the paper's value and error live there)."""
+    (paper_comparison.csv, analysis.comparison: the paper's value and error live there)."""
     out = [
         "## 4. phi_RLP(Gamma -> 0), rlp.csv, against the paper's value at mu = inf",
         "",

@@ -1,4 +1,5 @@
-"""Tests of the composite Fig. 1 and the comparison with the paper (analysis.steps.report)."""
+"""Tests of the composite Fig. 1 and the comparison with the paper (analysis.comparison,
+analysis.steps.report)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import meso
+from analysis import comparison, meso
 from analysis.campaign import validate_config
 from analysis.steps import report
 from analysis.steps.meso import compute_meso_table
@@ -73,15 +74,15 @@ def by_key(df):
 
 def test_comparison_gives_the_stated_deviations():
     """Hand-made tables: every deviation and deviation_sigma is the one worked out here."""
-    df = report.compare_with_paper(
+    df = comparison.compare_with_paper(
         packings_table(), eos_table(), s_rcp_record(), meso_table(), rlp_table()
     )
-    assert list(df.columns) == report.COMPARISON_COLUMNS
+    assert list(df.columns) == comparison.COMPARISON_COLUMNS
     assert len(df) == df["quantity"].nunique()
     # every one-row quantity is there (the per-line and per-rule ones need more columns)
-    single = {q for q, *_, src, _, _ in report.QUANTITIES
-              if src not in (report._x_at_rcp, report._s_rcp_rules)}  # fmt: skip
-    assert single <= set(df["quantity"]) and set(df["kind"]) == set(report.KINDS)
+    single = {q for q, *_, src, _, _ in comparison.QUANTITIES
+              if src not in (comparison._x_at_rcp, comparison._s_rcp_rules)}  # fmt: skip
+    assert single <= set(df["quantity"]) and set(df["kind"]) == set(comparison.KINDS)
     t = by_key(df)
     # phi_RCP: mu = 0 packings 0.63, 0.65 -> 0.64 +- 0.01 (std/sqrt 2); one N: no systematic
     rcp = t.loc["phi_RCP (mean phi, mu = 0)"]
@@ -115,7 +116,7 @@ def test_comparison_gives_the_stated_deviations():
 def test_comparison_flags_disagreement():
     pk = packings_table()
     pk.loc[pk["mu"] == 0, "phi"] = [0.58, 0.59]  # far from 0.64
-    df = by_key(report.compare_with_paper(pk, eos_table(decreasing=False), None, None, None))
+    df = by_key(comparison.compare_with_paper(pk, eos_table(decreasing=False), None, None, None))
     rcp = df.loc["phi_RCP (mean phi, mu = 0)"]
     assert rcp["deviation"] == pytest.approx(-0.055)
     assert rcp["deviation_sigma"] == pytest.approx(-0.055 / math.hypot(0.005, 0.005))
@@ -136,13 +137,13 @@ def test_s_trend_ignores_the_common_error_of_s_rcp():
     eos = eos_table()
     eos["s"] = 1.1 + 0.2 * (0.634 - eos["phi"]) / (0.634 - 0.55)
     eos["s_err"] = 0.5
-    row = by_key(report.compare_with_paper(None, eos, None, None, None)).loc[
+    row = by_key(comparison.compare_with_paper(None, eos, None, None, None)).loc[
         "fraction of Z lines with s(phi) decreasing"
     ]
     assert row["ours"] == 1.0 and "(2 fall beyond it)" in row["note"]
     # 0.33 beyond the common 0.5 at the loose end of the mu = inf line: its 0.2 no longer counts
     eos["s_err"] = np.where(eos["phi"] < 0.6, 0.6, 0.5)
-    row = by_key(report.compare_with_paper(None, eos, None, None, None)).loc[
+    row = by_key(comparison.compare_with_paper(None, eos, None, None, None)).loc[
         "fraction of Z lines with s(phi) decreasing"
     ]
     assert row["ours"] == 1.0 and "(1 fall beyond it)" in row["note"]
@@ -150,17 +151,17 @@ def test_s_trend_ignores_the_common_error_of_s_rcp():
 
 def test_finite_size_systematic_from_two_N():
     pk = pd.concat([packings_table(), packings_table().assign(N=1600, phi=lambda d: d.phi + 0.004)])
-    df = by_key(report.compare_with_paper(pk, None, None, None, None))
+    df = by_key(comparison.compare_with_paper(pk, None, None, None, None))
     rcp = df.loc["phi_RCP (mean phi, mu = 0)"]
     assert rcp["ours"] == pytest.approx(0.644) and rcp["ours_sys"] == pytest.approx(0.004)
     assert "N = 1600" in rcp["note"]
 
 
 def test_deviation_sigma_edge_cases():
-    assert report.deviation_sigma(0.3, 0.1, math.nan, 0.0) == pytest.approx(3.0)
-    assert report.deviation_sigma(0.0, 0.0, 0.0) == 0.0
-    assert report.deviation_sigma(-0.1, 0.0) == -math.inf
-    assert math.isnan(report.deviation_sigma(math.nan, 0.1))
+    assert comparison.deviation_sigma(0.3, 0.1, math.nan, 0.0) == pytest.approx(3.0)
+    assert comparison.deviation_sigma(0.0, 0.0, 0.0) == 0.0
+    assert comparison.deviation_sigma(-0.1, 0.0) == -math.inf
+    assert math.isnan(comparison.deviation_sigma(math.nan, 0.1))
 
 
 def write_s_rcp(path):
@@ -185,7 +186,7 @@ def test_paper_comparison_step_and_print(tmp_path, capsys):
     df = pd.read_csv(out)
     # tests with a value: phi_RCP, phi_RLP, both Z, s(phi_RCP); the others lack their
     # inputs (NaN, not counted); Z at the largest mu is 2.2 sigma off
-    assert report.agreement_count(df) == (4, 5)
+    assert comparison.agreement_count(df) == (4, 5)
     report.print_paper_comparison(out)
     printed = capsys.readouterr().out
     assert "4 of 5 tests agree" in printed and "phi_RCP" in printed
@@ -196,16 +197,16 @@ def test_paper_comparison_step_and_print(tmp_path, capsys):
 
 def test_by_construction_rows_are_not_counted():
     """A by_construction row that 'fails' changes no count; a failing test does."""
-    df = report.compare_with_paper(packings_table(), eos_table(decreasing=False), s_rcp_record(),
-                                   meso_table(), rlp_table())  # fmt: skip
+    df = comparison.compare_with_paper(packings_table(), eos_table(decreasing=False),
+                                       s_rcp_record(), meso_table(), rlp_table())  # fmt: skip
     t = by_key(df)
     assert t.loc["fraction of Z lines with s(phi) decreasing", "kind"] == "by_construction"
     assert not t.loc["fraction of Z lines with s(phi) decreasing", "agrees"]
     assert "cannot fail: Eq. 2" in t.loc["fraction of Z lines with s(phi) decreasing", "note"]
-    ok, n = report.agreement_count(df)
-    good = report.compare_with_paper(packings_table(), eos_table(), s_rcp_record(), meso_table(),
-                                     rlp_table())  # fmt: skip
-    assert report.agreement_count(good) == (ok, n)
+    ok, n = comparison.agreement_count(df)
+    good = comparison.compare_with_paper(packings_table(), eos_table(), s_rcp_record(),
+                                         meso_table(), rlp_table())  # fmt: skip
+    assert comparison.agreement_count(good) == (ok, n)
     tests = df[df["kind"] == "test"]
     assert n == int(np.isfinite(tests["ours"]).sum()) and ok == int(tests["agrees"].sum())
 
@@ -228,7 +229,7 @@ def eos_with_rcp():
 
 def test_x_at_phi_rcp_is_tested_on_every_integrated_line():
     eos = eos_with_rcp()
-    t = by_key(report.compare_with_paper(None, eos, None, None, None))
+    t = by_key(comparison.compare_with_paper(None, eos, None, None, None))
     rows = t[t.index.str.startswith("X(phi_RCP) -> 0")]
     assert list(rows.index) == ["X(phi_RCP) -> 0 (V_g / lambda), mu = 1",
                                 "X(phi_RCP) -> 0 (V_g / lambda), mu = inf"]  # fmt: skip
@@ -257,7 +258,7 @@ def test_rcp_state_collapse_extensivity_and_histogram_rows():
     hist = {"z_max": 2.0, "frictional": {"R": 1.1, "R_err": 0.1, "chi2": 10.0, "dof": 9,
                                          "n": 10, "n_within": 9, "n_pairs": 10},
             "lines": {}}  # fmt: skip
-    t = by_key(report.compare_with_paper(None, None, None, None, None, eos_provenance=prov,
+    t = by_key(comparison.compare_with_paper(None, None, None, None, None, eos_provenance=prov,
                                          density=density, histograms=hist))  # fmt: skip
     s2 = t.loc["sigma2 at the RCP state -> 0 (mu = 0 packings)"]
     assert s2["ours"] == 0.006 and s2["deviation_sigma"] == pytest.approx(10.0)
@@ -271,7 +272,7 @@ def test_rcp_state_collapse_extensivity_and_histogram_rows():
     oh = t.loc["overlapping histograms / Eq. (1): slope R of 1/X differences"]
     assert oh["ours"] == 1.1 and oh["deviation_sigma"] == pytest.approx(1.0) and oh["agrees"]
     prov["sigma2_collapse"]["collapses"] = True
-    t = by_key(report.compare_with_paper(None, None, None, None, None, eos_provenance=prov))
+    t = by_key(comparison.compare_with_paper(None, None, None, None, None, eos_provenance=prov))
     assert t.loc["sigma2 collapses onto one curve (Fig. 1b)", "agrees"]
 
 
@@ -285,7 +286,7 @@ def test_s_rcp_of_every_cluster_rule_is_a_row(form):
     record["cluster_rules"] = (
         [{"rule": k, **v} for k, v in rules.items()] if form == "list" else rules
     )
-    t = by_key(report.compare_with_paper(None, None, record, None, None))
+    t = by_key(comparison.compare_with_paper(None, None, record, None, None))
     grown = t.loc["s(phi_RCP) / lambda (Shannon, mu = 0), cluster rule, grown"]
     assert grown["ours"] == 1.15 and grown["agrees"] and grown["kind"] == "test"
     near = t.loc["s(phi_RCP) / lambda (Shannon, mu = 0), cluster rule, nearest"]
