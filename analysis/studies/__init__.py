@@ -6,10 +6,9 @@ outputs under ``results_dir``), and writes one markdown page (and a figure where
 whole or not at all. The studies read the numerical core (``analysis.eos``,
 ``analysis.packing``, ...) and the I/O helpers (``analysis.io``); they never import the step
 layer. The equation of state is ``analysis.equation_of_state`` (``equation_of_state_frame``
-runs it on a campaign's tables as rule equation_of_state does). Where a study needs what only
-a step computes today (phi_RLP of ``analysis.steps.rlp``, s(phi_RCP) of
-``analysis.steps.s_rcp``, the comparison of ``analysis.steps.report``), its rule script
-passes that function in as an argument.
+runs it on a campaign's tables as rule equation_of_state does); phi_RLP is
+``analysis.rlp.rlp_table``, s(phi_RCP) ``analysis.s_rcp.s_rcp_from_tables`` and the
+comparison with the paper ``analysis.comparison.compare_with_paper``.
 
 ``snakemake studies --configfile config/paper_scale.yaml --config results_dir=DIR``
 rebuilds docs/paper_scale from the finished campaign in DIR (docs/studies.md).

@@ -8,10 +8,9 @@ Where the density table predates the columns sigma2_nmax / a window sigma2 for f
 fits, they are read off fluctuations.csv: var(W_n)/n at the largest n (~N/10) and at the
 window's lower end (n_min, or N/100 where the fit found no window).
 
-The equation of state is the core's (``analysis.equation_of_state``); phi_RLP, s(phi_RCP)
-and the comparison with the paper are computed by the step layer today, and the rule script
-passes those three functions in (``steps``: an object with ``rlp_table``,
-``s_rcp_from_tables`` and ``compare_with_paper``).
+The equation of state, phi_RLP, s(phi_RCP) and the comparison with the paper are the
+core's (``analysis.equation_of_state``, ``analysis.rlp.rlp_table``,
+``analysis.s_rcp.s_rcp_from_tables``, ``analysis.comparison.compare_with_paper``).
 """
 
 import numpy as np
@@ -19,8 +18,11 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from analysis.campaign import load_schema
+from analysis.comparison import compare_with_paper
 from analysis.io import atomic_savefig
 from analysis.plots.eos import plot_compactivity, plot_entropy
+from analysis.rlp import rlp_table
+from analysis.s_rcp import s_rcp_from_tables
 from analysis.studies import equation_of_state_frame, read_table, write_markdown
 
 
@@ -59,7 +61,7 @@ def summary(table):
     return pd.DataFrame(out)
 
 
-def study_eos_systematics(tables, steps, output, figure) -> None:
+def study_eos_systematics(tables, output, figure) -> None:
     """Write the four treatments' tables to ``output`` (markdown) and Fig. 1c-d to ``figure``."""
     out = [f"# Treatments A-D of the equation of state: {tables}", ""]
     dens = read_table(tables, "fluctuation_density.csv")
@@ -68,7 +70,7 @@ def study_eos_systematics(tables, steps, output, figure) -> None:
     props = load_schema()["properties"]["equation_of_state"]["properties"]
     cfg = {k: prop["default"] for k, prop in props.items()}
     shannon = read_table(tables, "shannon_entropy.csv")
-    s_rcp = steps.s_rcp_from_tables(shannon, "shannon", 1.1, 0.0, "shannon_entropy.csv")
+    s_rcp = s_rcp_from_tables(shannon, "shannon", 1.1, 0.0, "shannon_entropy.csv")
     out += [f"s_rcp: { ({k: s_rcp[k] for k in ('value', 'stat_err', 'sys_err')}) }", ""]
     d = window_ends(dens, per_n)
     out += [_md(d[["sp", "phi", "fit_status", "sigma2", "n_lo", "s2_lo", "n_top", "s2_top"]]), ""]
@@ -76,7 +78,7 @@ def study_eos_systematics(tables, steps, output, figure) -> None:
         d["sigma2_nmax"], d["sigma2_nmax_err"] = d["s2_top"], d["s2_top_err"]
     d["sigma2"] = d["sigma2"].where(np.isfinite(d["sigma2"]), d["s2_lo"])
     d["sigma2_err"] = d["sigma2_err"].where(np.isfinite(d["sigma2_err"]), d["sigma2_nmax_err"])
-    rlp = steps.rlp_table(
+    rlp = rlp_table(
         pk,
         min_points=props["rlp_plateau_points"]["default"],
         sigma=props["rlp_sigma"]["default"],
@@ -96,7 +98,7 @@ def study_eos_systematics(tables, steps, output, figure) -> None:
         results[name] = equation_of_state_frame(flu, s_rcp, rl, **{**cfg, **over})[0]
         out += [f"## {name}", "", _md(summary(results[name])), ""]
         meso = read_table(tables, "meso.csv")
-        cmp_ = steps.compare_with_paper(pk, results[name], s_rcp, meso, rlp)
+        cmp_ = compare_with_paper(pk, results[name], s_rcp, meso, rlp)
         out += [_md(cmp_.drop(columns="note")), ""]
 
     fig = Figure(figsize=(9, 3.6), layout="constrained")

@@ -9,7 +9,6 @@ import json
 import lzma
 import shutil
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -162,9 +161,6 @@ def test_missing_table_is_named(tmp_path):
 
 def test_eos_systematics_default_treatment_is_the_campaign_eos(tmp_path, monkeypatch):
     import analysis.studies
-    from analysis.steps.report import compare_with_paper
-    from analysis.steps.rlp import rlp_table
-    from analysis.steps.s_rcp import s_rcp_from_tables
     from analysis.studies import eos_systematics
 
     calls = []
@@ -177,10 +173,8 @@ def test_eos_systematics_default_treatment_is_the_campaign_eos(tmp_path, monkeyp
         return out
 
     monkeypatch.setattr(eos_systematics, "equation_of_state_frame", eos)
-    steps = SimpleNamespace(compare_with_paper=compare_with_paper, rlp_table=rlp_table,
-                            s_rcp_from_tables=s_rcp_from_tables)  # fmt: skip
     out, fig = tmp_path / "t.md", tmp_path / "f.png"
-    eos_systematics.study_eos_systematics(tables("paper_scale"), steps, out, fig)
+    eos_systematics.study_eos_systematics(tables("paper_scale"), out, fig)
     assert fig.stat().st_size > 10_000 and len(calls) == 4
     assert out.read_text().count("\n## ") == 4  # treatments A-D
     # treatment C (every packing, non-extensive ones at n ~ N/10) is what the step computes
