@@ -492,11 +492,26 @@ def _read_gas(gas: Path, sp_id: str) -> tuple[dict, str]:
 
 
 def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck, gas):
+    """``packing`` under its work lock: prepare (or resume), run the segments, summarise,
+    install the outputs."""
+    ckpt, attempts, gas_record = _prepare_packing(work, sp_id, params, lammps, deck, gas)
+    cmd, first_log = _run_segments(work, sp_id, params, lammps, gas, ckpt, attempts)
+    summary = _packing_summary(work, sp_id, params, gas_record, deck, attempts, cmd, first_log,
+                               config_snapshot)  # fmt: skip
+    _install_packing(work, out_dir, sp_id, summary)
+    return summary
+
+
+def _prepare_packing(work, sp_id, params, lammps, deck, gas):
+    """The work folder of one packing, fresh or resumed: its newest checkpoint (None: start
+    afresh), the attempts so far with this one appended (also in attempts.json, so that a
+    killed attempt is counted) and the gas record (None without a shared gas)."""
     files = deck_files(deck) if gas is not None else one_run_deck_files(deck)
     deck_hash = deck_sha256(files=files)
     deck_text = files.pop(Path(deck).name)
     includes = files
     stamp = resume_stamp(params, lammps, deck_hash)
+    gas_record = None
     if gas is not None:
         gas_record, gas_sha = _read_gas(gas, sp_id)
         stamp["gas_sha256"] = gas_sha  # a remade gas starts the packing afresh
@@ -509,11 +524,18 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
     if gas is not None and not ckpt:
         shutil.copyfile(gas / "gas.restart", work / "gas.restart")
     attempts = _read_attempts(work)
-    attempt = {"resumed_from_checkpoint": ckpt[0] if ckpt else None, "wall_time_s": 0.0}
-    attempts.append(attempt)
+    attempts.append({"resumed_from_checkpoint": ckpt[0] if ckpt else None, "wall_time_s": 0.0})
     (work / "attempts.json").write_text(json.dumps(attempts, indent=2))  # counted if killed
     if ckpt:
         log.info("%s: resuming from checkpoint %d (%s)", sp_id, ckpt[0], ckpt[1])
+    return ckpt, attempts, gas_record
+
+
+def _run_segments(work, sp_id, params, lammps, gas, ckpt, attempts):
+    """Run jam.in segment after segment until LAMMPS writes the jammed packing into
+    ``staging/``; the wall time of this attempt (``attempts[-1]``) is kept up to date in
+    attempts.json. Returns the last LAMMPS command and the first segment's log."""
+    attempt = attempts[-1]
     env = dict(os.environ, OMP_NUM_THREADS=str(lammps["omp_threads"]))
     t_start = time.time()
     first_log = None
@@ -544,7 +566,7 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
                 f" (LAMMPS log: {lammps_log})"
             )
         if (work / "staging" / "final_state.txt").is_file():
-            break
+            return cmd, first_log
         new = newest_checkpoint(work)
         if new is None or (ckpt is not None and new[0] <= ckpt[0]):
             raise PackingFailed(
@@ -552,7 +574,11 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
                 f"packing (LAMMPS log: {lammps_log})"
             )
         ckpt = new
-    staging = work / "staging"
+
+
+def _read_staging(staging: Path, sp_id: str, params) -> dict[str, float]:
+    """The final state LAMMPS wrote into ``staging/``, checked: every output file there and
+    the state point's N atoms in final.dump."""
     for name in (*OUTPUT_FILES, "final_state.txt"):
         if not (staging / name).is_file():
             raise PackingFailed(f"state point {sp_id}: LAMMPS finished without {name}")
@@ -561,9 +587,18 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
     sp = params["state_point"]
     if pk.N != sp["N"]:
         raise PackingFailed(f"state point {sp_id}: {pk.N} atoms in final.dump, expected {sp['N']}")
+    return final
+
+
+def _packing_summary(work, sp_id, params, gas_record, deck, attempts, cmd, first_log,
+                     config_snapshot) -> dict:  # fmt: skip
+    """``summary.json`` of a finished packing, from ``staging/`` and the attempts."""
+    staging = work / "staging"
+    final = _read_staging(staging, sp_id, params)
+    sp = params["state_point"]
     material_G = params["deck"]["G"]
     wall = sum(a["wall_time_s"] for a in attempts)
-    summary = {
+    return {
         **{k: sp[k] for k in STATE_POINT_COLUMNS},
         "xmu": params["deck"]["mu"],
         "id": sp_id,
@@ -574,7 +609,9 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
         "md_steps": int(final["step"]),
         "refinements": int(final["refinements"]),
         "phi_lammps": final["phi"],
-        "gas": (_gas_summary(gas_record) if gas is not None else _own_gas_summary(work, deck)),
+        "gas": (
+            _gas_summary(gas_record) if gas_record is not None else _own_gas_summary(work, deck)
+        ),
         "wall_time_s": wall,
         "attempts": len(attempts),
         "resumed": any(a["resumed_from_checkpoint"] is not None for a in attempts),
@@ -603,6 +640,12 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
         "versions": versions(),
         "config": config_snapshot or {},
     }
+
+
+def _install_packing(work, out_dir, sp_id, summary) -> None:
+    """thermo.csv and the output files of ``staging/`` into ``out_dir``, summary.json last;
+    then the work folder goes."""
+    staging = work / "staging"
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_csv(read_progress(work / "progress.csv"), out_dir / "thermo.csv", sidecar=False)
     for name in OUTPUT_FILES:
@@ -614,10 +657,9 @@ def _packing_locked(out_dir, work, sp_id, params, lammps, config_snapshot, deck,
         sp_id,
         summary["phi_lammps"],
         summary["pstar"],
-        wall,
-        len(attempts),
+        summary["wall_time_s"],
+        summary["attempts"],
     )
-    return summary
 
 
 def _gas_summary(record: dict) -> dict:
