@@ -111,7 +111,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -119,6 +119,7 @@ from scipy import interpolate
 
 import analysis
 from analysis import eos
+from analysis.settings import ConfigSection
 from analysis.tables import EQUATION_OF_STATE, STATE_POINT_COLUMNS
 
 log = logging.getLogger(__name__)
@@ -148,11 +149,13 @@ PHI_USED = (
 
 
 @dataclass(frozen=True)
-class EOSSettings:
+class EOSSettings(ConfigSection):
     """The ``equation_of_state`` config keys the equation of state takes (the schema,
     workflow/schemas/config.schema.yaml, describes, bounds and defaults each; the other keys
     of the section belong to rules ``s_rcp`` and ``rlp``). No defaults here: build it with
     ``from_config`` from the validated section."""
+
+    SECTION = "equation_of_state"
 
     sigma2_model: str
     degree: int
@@ -174,20 +177,6 @@ class EOSSettings:
                 raise ValueError(
                     f"equation_of_state.{key} = {getattr(self, key)!r}: not one of {allowed}"
                 )
-
-    @classmethod
-    def from_config(cls, section: Mapping[str, Any]) -> EOSSettings:
-        """From the ``equation_of_state`` config section, whole (extra keys are the other
-        rules'); a missing key is named."""
-        if isinstance(section, cls):
-            return section
-        missing = [f.name for f in fields(cls) if f.name not in section]
-        if missing:
-            raise KeyError(f"equation_of_state: missing config keys {missing}")
-        return cls(**{f.name: section[f.name] for f in fields(cls)})
-
-    def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
     def replace(self, **changes) -> EOSSettings:
         return type(self)(**{**asdict(self), **changes})

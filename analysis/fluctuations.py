@@ -86,7 +86,7 @@ beside it.
 from __future__ import annotations
 
 import logging
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -94,6 +94,7 @@ from scipy.sparse.csgraph import connected_components
 
 from analysis.graph import bfs_shells, csr_graph, prefix_table
 from analysis.packing import minimum_image
+from analysis.settings import ConfigSection
 
 log = logging.getLogger(__name__)
 
@@ -770,10 +771,12 @@ CLUSTER_RULE = (
 
 
 @dataclass(frozen=True)
-class FluctuationSettings:
+class FluctuationSettings(ConfigSection):
     """The ``fluctuations`` config keys of one packing's fluctuations (the schema,
     workflow/schemas/config.schema.yaml, describes, bounds and defaults each; ``color_by``
     and ``max_curves`` belong to the figure). No defaults here: ``from_config``."""
+
+    SECTION = "fluctuations"
 
     n_max_fraction: float
     n_seeds: int
@@ -788,20 +791,6 @@ class FluctuationSettings:
     grid_points: int
     gap_tol: float
     histogram_sizes: list
-
-    @classmethod
-    def from_config(cls, section) -> FluctuationSettings:
-        """From the ``fluctuations`` config section, whole; a missing key is named."""
-        if isinstance(section, cls):
-            return section
-        names = [f.name for f in fields(cls)]
-        missing = [k for k in names if k not in section]
-        if missing:
-            raise KeyError(f"fluctuations: missing config keys {missing}")
-        return cls(**{k: section[k] for k in names})
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 @dataclass(frozen=True)

@@ -36,9 +36,11 @@ over spatial blocks of the samples is used instead (``inverse_compactivity_diffe
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
+
+from analysis.settings import ConfigSection
 
 __all__ = [
     "common_edges",
@@ -235,22 +237,15 @@ def gaussian_difference(n: int, phi1: float, phi2: float, var1: float, var2: flo
 
 
 @dataclass(frozen=True)
-class HistogramSettings:
+class HistogramSettings(ConfigSection):
     """The ``overlapping_histograms`` config section (schema: workflow/schemas/
     config.schema.yaml, the one home of its defaults)."""
+
+    SECTION = "overlapping_histograms"
 
     bins: int
     min_count: float
     z_max: float
-
-    @classmethod
-    def from_config(cls, section) -> HistogramSettings:
-        if isinstance(section, cls):
-            return section
-        missing = [f.name for f in fields(cls) if f.name not in section]
-        if missing:
-            raise KeyError(f"overlapping_histograms: missing config keys {missing}")
-        return cls(**{f.name: section[f.name] for f in fields(cls)})
 
 
 #: Columns of overlapping_histograms.csv (declared with units in analysis.tables).

@@ -126,7 +126,6 @@ former searchsorted / matrix kernel (only the speed differs, BENCHMARKS.md).
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 from dataclasses import dataclass, field
 
@@ -137,6 +136,7 @@ from scipy.special import digamma
 
 from analysis.graph import as_simple_pairs, bfs_shells, csr_graph, neighbour_table, prefix_table
 from analysis.packing import minimum_image
+from analysis.settings import ConfigSection
 from analysis.voronoi import voronoi_network
 
 log = logging.getLogger(__name__)
@@ -1442,9 +1442,12 @@ OTHER_NETWORK = {"voronoi": "contact", "contact": "voronoi"}
 
 
 @dataclass(frozen=True)
-class ShannonSettings:
+class ShannonSettings(ConfigSection):
     """The ``shannon`` config section (the schema, workflow/schemas/config.schema.yaml,
     describes, bounds and defaults every key). No defaults here: ``from_config``."""
+
+    SECTION = "shannon"
+    LISTS_AS_TUPLES = True
 
     n_min: int
     n_max: int
@@ -1470,19 +1473,6 @@ class ShannonSettings:
     s_n: int
     blocks_per_side: int
     seed: int
-
-    @classmethod
-    def from_config(cls, section) -> ShannonSettings:
-        """From the ``shannon`` config section, whole (lists become tuples); a missing key
-        is named."""
-        if isinstance(section, cls):
-            return section
-        names = [f.name for f in dataclasses.fields(cls)]
-        missing = [k for k in names if k not in section]
-        if missing:
-            raise KeyError(f"shannon: missing config keys {missing}")
-        return cls(**{k: tuple(v) if isinstance(v, list) else v
-                      for k, v in ((k, section[k]) for k in names)})  # fmt: skip
 
 
 def readings(settings) -> list[dict]:
