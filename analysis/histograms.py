@@ -211,13 +211,15 @@ def eq1_difference(phi, X, X_err, X_sys, phi1: float, phi2: float) -> tuple:
     the line's systematic errors of X combined in quadrature (0 where none). 1/X is
     interpolated linearly in phi; the errors are |Delta| times the relative errors X_err/X
     (statistical) and X_sys/X (systematic) at the pair's mid phi. Returns (Delta, stat,
-    sys) in 1/V_g.
+    sys) in 1/V_g; NaN for a pair outside the grid (Eq. (1) is not extrapolated).
     """
     order = np.argsort(np.asarray(phi, dtype=float))
     phi = np.asarray(phi, dtype=float)[order]
     X = np.asarray(X, dtype=float)[order]
     X_err = np.asarray(X_err, dtype=float)[order]
     X_sys = np.nan_to_num(np.asarray(X_sys, dtype=float)[order])
+    if not (phi[0] <= min(phi1, phi2) and max(phi1, phi2) <= phi[-1]):
+        return math.nan, math.nan, math.nan
     inv = np.where(np.isinf(X), 0.0, 1.0 / X)
     delta = float(np.interp(phi1, phi, inv) - np.interp(phi2, phi, inv))
     mid = 0.5 * (phi1 + phi2)

@@ -169,6 +169,8 @@ def test_eq1_difference_interpolates_inverse_compactivity_with_relative_errors()
     d, stat, sys = oh.eq1_difference(phi, X, 0.1 * X, 0.2 * X, 0.61, 0.58)
     assert d == pytest.approx(0.5)
     assert stat == pytest.approx(0.05) and sys == pytest.approx(0.1)
+    # a packing beyond the line's grid: no extrapolated prediction
+    assert all(np.isnan(oh.eq1_difference(phi, X, 0.1 * X, 0.2 * X, 0.62, 0.58)))
 
 
 # --------------------------------------------------------------------------- the step
