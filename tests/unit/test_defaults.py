@@ -4,8 +4,9 @@
   sweep as ``config.yaml``.
 - ``config.yaml`` holds only what a user changes (the sweep, results_dir), and the settings
   objects the steps receive hold the schema's defaults.
-- The ``index`` defaults of ``lammps_inputs/jam.in`` (kept for standalone LAMMPS use) equal
-  what the workflow passes for the schema's default state point.
+- The ``index`` defaults of ``lammps_inputs/jam.in`` and ``gas.in`` (kept for standalone
+  LAMMPS use) are generated from the schema by rule ``deck_defaults``: the committed decks
+  are what it writes.
 - No step module carries its own table of defaults.
 """
 
@@ -14,21 +15,19 @@ from __future__ import annotations
 import copy
 import dataclasses
 import importlib
-import math
 import pkgutil
 from pathlib import Path
 
+import pytest
 import yaml
 
 import analysis.steps
 from analysis.campaign import (
-    gas_params,
     load_schema,
-    packing_params,
     state_points,
     validate_config,
 )
-from analysis.steps.packing import deck_index_defaults
+from analysis.steps.deck_defaults import render_index_defaults, schema_index_defaults
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "lammps_inputs" / "jam.in"
@@ -74,35 +73,34 @@ def test_steps_receive_the_schema_defaults():
         assert built == {k: defaults[k] for k in built}, section
 
 
-def _equal(deck_value: str, value) -> bool:
-    if isinstance(value, bool):
-        return int(deck_value) == int(value)
-    try:
-        return math.isclose(float(deck_value), float(value), rel_tol=1e-12)
-    except ValueError:
-        return deck_value == str(value)
+@pytest.mark.parametrize("name", ["jam.in", "gas.in"])
+def test_the_decks_index_defaults_are_what_rule_deck_defaults_writes(name):
+    """The index defaults of jam.in and gas.in are generated from the schema (rule
+    deck_defaults): the committed deck is what the rule writes, an index default for every
+    -var the workflow passes, each equal to the schema's default state point's value."""
+    text = (DECK.parent / name).read_text()
+    values = schema_index_defaults()[name]
+    assert render_index_defaults(text, values, name) == text, (
+        f"lammps_inputs/{name} is not what rule deck_defaults writes: run "
+        "`snakemake deck_defaults --cores 1` from the repository"
+    )
 
 
-def test_deck_index_defaults_equal_the_schema():
-    config = _default_config()
-    first = next(iter(state_points(config).values()))
-    passed = packing_params(config, first)["deck"]
-    index = deck_index_defaults(DECK)
-    missing = sorted(set(passed) - set(index))
-    assert not missing, f"-var keys without an index default in jam.in: {missing}"
-    wrong = {k: (index[k], v) for k, v in passed.items() if not _equal(index[k], v)}
-    assert not wrong, f"jam.in index default != schema default (deck, schema): {wrong}"
-
-
-def test_gas_deck_index_defaults_equal_the_schema():
-    """lammps_inputs/gas.in (rule gas) has an index default for every -var of the gas, equal
-    to what the workflow passes for the schema's default state point."""
-    config = _default_config()
-    passed = gas_params(config, next(iter(state_points(config).values())))["gas"]
-    index = deck_index_defaults(DECK.with_name("gas.in"))
-    assert not sorted(set(passed) - set(index))
-    wrong = {k: (index[k], v) for k, v in passed.items() if not _equal(index[k], v)}
-    assert not wrong, f"gas.in index default != schema default (deck, schema): {wrong}"
+def test_render_index_defaults_sets_a_changed_default_and_names_missing_ones():
+    deck = (
+        "variable N            index 3000       # number of grains\n"
+        "variable skin_d       index 0.1        # skin\n"
+        "variable Gamma        index 1.0e-4     # rate\n"
+        "variable gas         index fluid      # rest | fluid\n"
+    )
+    same = {"N": 3000, "skin_d": 0.1, "Gamma": 1e-4, "gas": "fluid"}
+    assert render_index_defaults(deck, same, "d.in") == deck  # equal values keep their text
+    out = render_index_defaults(deck, {**same, "skin_d": 0.25, "gas": "rest"}, "d.in")
+    assert out.splitlines()[1] == "variable skin_d       index 0.25       # skin"
+    assert out.splitlines()[3] == "variable gas         index rest       # rest | fluid"
+    assert out.splitlines()[0] == deck.splitlines()[0]
+    with pytest.raises(ValueError, match=r"d.in: .*\['dt_t0'\]"):
+        render_index_defaults(deck, {**same, "dt_t0": 0.5}, "d.in")
 
 
 def test_every_schema_key_has_a_default_and_a_description():

@@ -90,3 +90,34 @@ rule column_reference:
         "../envs/jammed.yaml"
     script:
         "../scripts/column_reference.py"
+
+
+#: The decks' text when the workflow is parsed (rule deck_defaults rewrites them: Snakemake
+#: removes a job's outputs before it runs, so the job cannot read them then).
+DECK_TEXTS = {
+    name: (Path(workflow.basedir) / "lammps_inputs" / name).read_text()
+    for name in ("jam.in", "gas.in")
+}
+
+
+rule deck_defaults:
+    """The index defaults of lammps_inputs/jam.in and gas.in (kept so that a deck runs by
+    hand), from the schema: what the workflow passes by -var for the default state point
+    (analysis/steps/deck_defaults.py). Not part of rule all: run it from the repository
+    after editing a schema default (tests/unit/test_defaults.py checks that the committed
+    decks are what it writes)."""
+    input:
+        schema=str(
+            Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+        ),
+    output:
+        decks=["lammps_inputs/jam.in", "lammps_inputs/gas.in"],
+    log:
+        f"{RESULTS}/logs/deck_defaults.log",
+    localrule: True
+    conda:
+        "../envs/jammed.yaml"
+    params:
+        texts=DECK_TEXTS,
+    script:
+        "../scripts/deck_defaults.py"
