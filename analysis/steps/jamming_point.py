@@ -113,6 +113,8 @@ def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
         "f_tol": deck_params["f_tol"],
         "relax_steps": settings["relax_steps"],
         "max_relax": settings["max_relax"],
+        "max_relax_load": settings["max_relax_load"],
+        "max_load_rungs": settings["max_load_rungs"],
         "p_top": settings["p_top"],
         "p_stop": settings["p_stop"],
         "p_floor": settings["p_floor"],

@@ -231,6 +231,24 @@ properties:
         maximum: 1000
         default: 10
         description: Most relaxation runs of a rung; a rung still not at rest is kept out of the fit.
+      max_relax_load:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 2
+        description: >
+          Most relaxation runs of a loading rung. The loading branch only brings the packing
+          to p_top and is not fitted; a frictionless packing near p -> 0 creeps under
+          compression (its pressure fell from 5e-7 to 1e-7 over three loading rungs of
+          200,000 steps at N = 10^4), so full relaxations there cost hours.
+      max_load_rungs:
+        type: integer
+        minimum: 1
+        maximum: 100
+        default: 6
+        description: >
+          The loading branch ends after this many rungs, at whatever pressure it reached
+          (p_top is reached in 3-4 rungs from a packing at p* ~ 1e-6 whose pressure rises).
       timestep:
         type: number
         minimum: 0
