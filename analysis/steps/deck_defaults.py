@@ -10,8 +10,10 @@ what the workflow passes for the schema's default state point (``schema_index_de
 equal, or the same text) keeps its spelling and its alignment, so a deck whose defaults are
 the schema's is left byte-identical (its sha256, which stamps every packing, unchanged).
 Rule ``deck_defaults`` writes the decks; ``tests/unit/test_defaults.py`` checks that the
-committed decks are what it writes. jamming_point.in is not covered: its defaults stand for
-a packing's contact law (its summary.json), not for a config default.
+committed decks are what it writes. Of jamming_point.in, the values that are config
+defaults (``analysis.steps.jamming_point.LADDER_SETTINGS``) are generated; its other index
+values stand for a packing's contact law (its summary.json) and its own constants (the
+Hertz first guess, the step fractions), not for config defaults.
 """
 
 from __future__ import annotations
@@ -30,14 +32,19 @@ _INDEX = re.compile(r"^(variable\s+(\w+)\s+index\s+)(\S+)", re.MULTILINE)
 
 def schema_index_defaults() -> dict[str, dict[str, Any]]:
     """{deck file name: {variable: value}}: the -var values of the schema's default state
-    point, jam.in's (the packing's deck params) and gas.in's (the gas's)."""
+    point, jam.in's (the packing's deck params) and gas.in's (the gas's), and the ladder
+    settings jamming_point.in takes from config ``jamming_point`` (``LADDER_SETTINGS``)."""
     from analysis.campaign import gas_params, packing_params, state_points, validate_config
+    from analysis.steps.jamming_point import DECK as LADDER_DECK
+    from analysis.steps.jamming_point import LADDER_SETTINGS
 
     config = validate_config({})
     first = next(iter(state_points(config).values()))
+    ladder = config["jamming_point"]
     return {
         DECK.name: packing_params(config, first)["deck"],
         GAS_DECK.name: gas_params(config, first)["gas"],
+        LADDER_DECK.name: {k: ladder[k] for k in LADDER_SETTINGS},
     }
 
 

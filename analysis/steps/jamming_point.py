@@ -89,6 +89,12 @@ def read_ladder(folder, n_particles: int, force_tol: float, min_contacts: int, p
     return out
 
 
+#: The keys of config ``jamming_point`` that jamming_point.in takes as they are (-var of
+#: the same name; their index defaults in the deck are generated, rule deck_defaults).
+LADDER_SETTINGS = ("relax_steps", "max_relax", "max_relax_load", "max_load_rungs", "p_top",
+                   "p_stop", "p_floor", "rungs_per_decade")  # fmt: skip
+
+
 def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
     """The -var values of jamming_point.in: the packing's deck and contact law (its
     summary.json ``pk``) and the ladder's settings (config ``jamming_point``)."""
@@ -111,14 +117,7 @@ def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
         "check_every": deck_params["check_every"],
         "ke_tol": deck_params["ke_tol"],
         "f_tol": deck_params["f_tol"],
-        "relax_steps": settings["relax_steps"],
-        "max_relax": settings["max_relax"],
-        "max_relax_load": settings["max_relax_load"],
-        "max_load_rungs": settings["max_load_rungs"],
-        "p_top": settings["p_top"],
-        "p_stop": settings["p_stop"],
-        "p_floor": settings["p_floor"],
-        "rungs_per_decade": settings["rungs_per_decade"],
+        **{k: settings[k] for k in LADDER_SETTINGS},
     }
 
 

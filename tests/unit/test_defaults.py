@@ -73,7 +73,7 @@ def test_steps_receive_the_schema_defaults():
         assert built == {k: defaults[k] for k in built}, section
 
 
-@pytest.mark.parametrize("name", ["jam.in", "gas.in"])
+@pytest.mark.parametrize("name", ["jam.in", "gas.in", "jamming_point.in"])
 def test_the_decks_index_defaults_are_what_rule_deck_defaults_writes(name):
     """The index defaults of jam.in and gas.in are generated from the schema (rule
     deck_defaults): the committed deck is what the rule writes, an index default for every

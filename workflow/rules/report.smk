@@ -96,14 +96,14 @@ rule column_reference:
 #: removes a job's outputs before it runs, so the job cannot read them then).
 DECK_TEXTS = {
     name: (Path(workflow.basedir) / "lammps_inputs" / name).read_text()
-    for name in ("jam.in", "gas.in")
+    for name in ("jam.in", "gas.in", "jamming_point.in")
 }
 
 
 rule deck_defaults:
-    """The index defaults of lammps_inputs/jam.in and gas.in (kept so that a deck runs by
-    hand), from the schema: what the workflow passes by -var for the default state point
-    (analysis/steps/deck_defaults.py). Not part of rule all: run it from the repository
+    """The index defaults of lammps_inputs/jam.in, gas.in and jamming_point.in (kept so that
+    a deck runs by hand), from the schema: what the workflow passes by -var for the default
+    state point (analysis/steps/deck_defaults.py). Not part of rule all: run it from the repository
     after editing a schema default (tests/unit/test_defaults.py checks that the committed
     decks are what it writes)."""
     input:
@@ -111,7 +111,11 @@ rule deck_defaults:
             Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
         ),
     output:
-        decks=["lammps_inputs/jam.in", "lammps_inputs/gas.in"],
+        decks=[
+            "lammps_inputs/jam.in",
+            "lammps_inputs/gas.in",
+            "lammps_inputs/jamming_point.in",
+        ],
     log:
         f"{RESULTS}/logs/deck_defaults.log",
     localrule: True
