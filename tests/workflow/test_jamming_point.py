@@ -147,7 +147,9 @@ def test_late_friction_switches_on_at_its_phi(plain, tmp_path, capfd):
 
 def test_jamming_point_of_a_tiny_frictional_packing(plain, tmp_path):
     cfg, sp_id, s, out = plain
-    settings = {**copy.deepcopy(cfg["jamming_point"]), "p_stop": 3e-8, "rungs_per_decade": 3}
+    # a loading branch to 1e-5 first (the default has none)
+    settings = {**copy.deepcopy(cfg["jamming_point"]), "p_stop": 3e-8, "rungs_per_decade": 3,
+                "p_top": 1e-5}  # fmt: skip
     crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
     rec = jamming_point_step(
         out / "final.restart", out / "summary.json", tmp_path / "jp.json",
@@ -273,3 +275,23 @@ def test_a_ladder_deck_edit_reruns_the_ladders_made_with_the_old_deck(tmp_path):
     stamp = ladder_deck_stamp(res, deck)
     assert stamp.stat().st_mtime > time.time() - 60
     assert stamp.read_text().split()[0] == deck_sha256(deck)
+
+
+def test_the_default_ladder_decompresses_the_packing_as_made(plain, tmp_path):
+    """p_top = 0 (the default): no loading branch, which would compact a loose frictional
+    packing; rung 0 is the packing, every later rung a dilation of it, and phi_J lies
+    below the packing's phi."""
+    cfg, sp_id, s, out = plain
+    assert cfg["jamming_point"]["p_top"] == 0
+    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
+    rec = jamming_point_step(
+        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
+        tmp_path / "ladder.csv", sp=sp_id, settings=copy.deepcopy(cfg["jamming_point"]),
+        criteria=crit, lammps=cfg["lammps"], work_dir=tmp_path / "work",
+    )  # fmt: skip
+    lad = pd.read_csv(tmp_path / "ladder.csv")
+    assert list(lad["branch"]) == ["load"] + ["unload"] * (len(lad) - 1)
+    assert lad["phi"].iloc[0] == pytest.approx(s["phi_lammps"], rel=1e-9)
+    jammed = lad[lad["jammed"]]
+    assert jammed["phi"].is_monotonic_decreasing and jammed["phi"].max() <= s["phi_lammps"]
+    assert rec["phi_J"] <= s["phi_lammps"] and s["phi_lammps"] - rec["phi_J"] < 2e-3

@@ -194,13 +194,18 @@ properties:
         description: Run the ladder for every sweep packing (false - phi_J, Z_J are NaN).
       p_top:
         type: number
-        exclusiveMinimum: 0
+        minimum: 0
         maximum: 1.0e-2
-        default: 1.0e-5
+        default: 0
         description: >
-          Loading branch up to this p* before the unloading ladder (a packing jammed above
-          it is unloaded from where it is). Raised (1e-4 - 1e-3) it is the decompression of
-          a dense packing to p -> 0 (Silbert, Soft Matter 6, 2918, 2010).
+          Loading branch up to this p* before the unloading ladder; 0 (the default): none,
+          the ladder decompresses the packing as it was made (Silbert, Soft Matter 6, 2918,
+          2010). A loading branch compacts a loose frictional packing instead of
+          compressing it: version 4's mu = 0.1, Gamma = 1e-5 packing (N = 10^4) went from
+          phi = 0.6032 to 0.6114 at a nearly constant p* ~ 5e-6 when loaded to 1e-5, and
+          the phi_J = 0.6106 of its unloading was that of the compacted packing. Raised
+          (1e-4 - 1e-3) it is the decompression of a densified packing (the loose-end
+          study's knob e).
       p_stop:
         type: number
         exclusiveMinimum: 0
@@ -217,8 +222,10 @@ properties:
         type: number
         minimum: 0.5
         maximum: 10
-        default: 2
-        description: Rungs per decade of pressure (the target p* changes by 10^(1/this)).
+        default: 4
+        description: >
+          Rungs per decade of pressure (the target p* changes by 10^(1/this)). 4: a packing
+          made at p* ~ 1e-6 has about four unloading rungs down to p_stop = 1e-7.
       relax_steps:
         type: integer
         minimum: 100
