@@ -3,9 +3,10 @@
 Runs ``lammps_inputs/jamming_point.in`` on the packing's ``final.restart`` (the jammed state
 written by jam.in, with the tangential contact history of every contact; a dump would lose
 it), in a fresh work folder ``<results>/work/jamming_point/{sp}``: rung 0 is the packing as
-jammed; a loading branch to ``jamming_point.p_top``; then an unloading branch of affine
-dilations, each relaxed at fixed volume to rest, down to p* <= ``p_stop`` or until the
-packing unjams (p* < ``p_floor``). For every rung the contact dump gives Z under the
+jammed; a loading branch to ``jamming_point.p_top`` (none by default, p_top = 0); then an
+unloading branch of affine dilations, each relaxed at fixed volume to rest, down to
+p* <= ``p_stop`` or until the packing unjams (p* < ``p_floor``; an unjamming dilation wider
+than 1e-4 in phi is bisected, ``run_ladder``). For every rung the contact dump gives Z under the
 packing's rattler rule (``Z``) and under both rules (``Z_rattler2``, ``Z_rattler4``), with
 the characterise step's force threshold.
 
