@@ -79,80 +79,14 @@ def run_case(name: str, packing: Packing, m: int = M) -> None:
     )
 
 
-def _study_rows(census, meta) -> list[dict]:
-    r = sh.entropy_from_census(census, **{**EST, "s_estimator": "last"})
-    mm = [sh.entropy_miller_madow(c) for c in census.counts]
-    return [
-        dict(
-            meta,
-            n=int(r.n[k]),
-            m=int(census.m),
-            classes=int(r.classes[k]),
-            H=r.H[k],
-            H_err=r.H_err[k],
-            dH=r.dH[k],
-            dH_err=r.dH_err[k],
-            m_eff=int(r.m_eff[k]),
-            coverage=r.coverage[k],
-            H_plugin=r.H_plugin[k],
-            H_miller_madow=mm[k],
-        )
-        for k in range(len(r.n))
-    ]
-
-
 def convergence(folder, out_csv, m_max: int, n_max: int, m_readings: int, m_big: int) -> None:
-    """Study of one packing: the primary reading at m = 1e4 .. m_max (one stream of points,
-    snapshots), the three alternative readings at m_readings (0: skipped), and m_big points
-    at n = 9, 10 only (0: skipped). Writes the rows of campaigns/studies/shannon_convergence.csv."""
-    import zlib
-    from pathlib import Path
+    """The convergence study of one packing (rule study_shannon_convergence,
+    ``analysis.studies.shannon_convergence``), for a packing outside a campaign config."""
+    from analysis.studies.shannon_convergence import study_shannon_convergence
 
-    import pandas as pd
-
-    from analysis.graph import as_simple_pairs
-    from analysis.io import read_json, read_packing
-
-    folder = Path(folder)
-    p = read_packing(folder)
-    # phi and Z: the packing's record of rule characterise, else an older summary.json
-    record = folder.parent.parent / "characterise" / folder.name / "characterise.json"
-    st = read_json(record if record.exists() else folder / "summary.json")
-    base = dict(packing=folder.name, N=p.N, phi=st["phi"], Z=st["Z"], mu=st["mu"])
-    vor, area = voronoi_network(p, 0.0)
-    tag = zlib.crc32(folder.name.encode())
-    sizes = range(1, n_max + 1)
-    snaps = [m for m in (10**4, 3 * 10**4, 10**5, 3 * 10**5, 5 * 10**5, 10**6, 2 * 10**6)]
-    snaps = [m for m in snaps if m <= m_max]
-    primary = dict(base, rule="random_point", network="voronoi", min_face_area=0.0)
-    full = as_simple_pairs(vor, p.N)
-    rows = []
-    rng = np.random.default_rng([20100, tag, 0])
-    for c in sh.census_random_point(
-        full, p.positions, p.box_length, sizes, m_max, rng, **GROW, snapshots=snaps
-    ):
-        rows += _study_rows(c, primary)
-    alternatives = [
-        ("random_point", "voronoi", 0.02),
-        ("random_point", "contact", np.nan),
-        ("deterministic", "voronoi", 0.0),
-    ]
-    for k, (rule, net, cut) in enumerate(alternatives if m_readings else []):
-        pairs = as_simple_pairs(vor[area >= cut] if net == "voronoi" else p.contacts, p.N)
-        rng = np.random.default_rng([20100, tag, k + 1])
-        if rule == "random_point":
-            c = sh.census_random_point(
-                pairs, p.positions, p.box_length, sizes, m_readings, rng, **GROW
-            )
-        else:
-            seeds, w = sh.draw_seeds(p.N, m_readings, rng)
-            c = sh.census_deterministic(pairs, p.positions, p.box_length, sizes, seeds, w, **GROW)
-        rows += _study_rows(c, dict(base, rule=rule, network=net, min_face_area=cut))
-    if m_big:
-        rng = np.random.default_rng([20100, tag, 9])
-        c = sh.census_random_point(full, p.positions, p.box_length, [9, 10], m_big, rng, **GROW)
-        rows += _study_rows(c, primary)
-    pd.DataFrame(rows).to_csv(out_csv, index=False)
+    item = dict(folder=str(folder), m_max=m_max, n_max=n_max, m_readings=m_readings,
+                m_big=m_big)  # fmt: skip
+    study_shannon_convergence([item], SH, out_csv)
 
 
 #: The step run in a child process (its CPU time is the child's): one packing, the given

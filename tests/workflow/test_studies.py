@@ -33,6 +33,7 @@ from analysis.studies import (
     record,
     seeds,
     shannon_calibration,
+    shannon_convergence,
     sigma2_form,
     status,
 )
@@ -307,6 +308,35 @@ def test_shannon_calibration_same_s_on_every_grid(results, tmp_path):
     assert np.ptp(one.s) == 0  # the blocks change the error, not s
     assert (one.s_err > 0).all() and 0.3 < one.s.iloc[0] < 3
     assert "needs >= 3 replicas" in out.read_text()
+
+
+def test_shannon_convergence_rows_of_the_tiny_packing(results, tmp_path):
+    """The convergence study on the tiny packing: the primary reading at each snapshot up
+    to m_max (one stream: the first snapshot's clusters are the larger one's first draws),
+    the three alternative readings at m_readings, the m_big rows at n = 9, 10 only."""
+    cfg = validate_config({})["shannon"]
+    table = tmp_path / "conv.csv"
+    item = {"folder": str(results / "packing" / SP), "m_max": 30_000, "n_max": 10,
+            "m_readings": 5000, "m_big": 40_000}  # fmt: skip
+    shannon_convergence.study_shannon_convergence([item], cfg, table)
+    df = pd.read_csv(table)
+    primary = df[(df.rule == "random_point") & (df.network == "voronoi") & (df.min_face_area == 0)]
+    assert sorted(primary[primary.n == 5].m.unique()) == [10_000, 30_000]
+    assert sorted(primary[primary.n == 9].m.unique()) == [10_000, 30_000, 40_000]
+    assert sorted(primary[primary.m == 40_000].n) == [9, 10]
+    assert sorted(primary[primary.m == 30_000].n) == list(range(1, 11))
+    other = df[df.m == 5000]
+    assert set(zip(other.rule, other.network, strict=True)) == {
+        ("random_point", "voronoi"),
+        ("random_point", "contact"),
+        ("deterministic", "voronoi"),
+    }
+    one = primary[primary.n == 1]
+    assert np.allclose(one.H, 0.0) and (one.classes == 1).all()  # a single grain: one class
+    # more draws see at least as many classes at every n
+    small, large = (primary[primary.m == m].set_index("n") for m in (10_000, 30_000))
+    assert (large.classes >= small.classes).all()
+    assert (df.packing == SP).all() and (df.N == 250).all()
 
 
 def test_shannon_calibration_summary_recovers_a_linear_trend():

@@ -382,3 +382,20 @@ rule study_shannon_calibration:
         shannon=config["shannon"],
     script:
         "../scripts/study_shannon_calibration.py"
+
+
+rule study_shannon_convergence:
+    """H(n) against the sample size m and n (docs/shannon_convergence.md)."""
+    input:
+        [f"{p['folder']}/final.dump" for p in STUDIES["convergence_packings"]],
+    output:
+        table=f"{STUDIES_OUT}/shannon_convergence.csv",
+    log:
+        f"{RESULTS}/logs/study_shannon_convergence.log",
+    conda:
+        "../envs/jammed.yaml"
+    params:
+        packings=STUDIES["convergence_packings"],
+        shannon=config["shannon"],
+    script:
+        "../scripts/study_shannon_convergence.py"

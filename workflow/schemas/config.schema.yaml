@@ -1539,3 +1539,42 @@ properties:
         description: >
           Packing folders (results_dir/packing/<sp>) of the replicas of the Shannon error
           calibration (rule study_shannon_calibration, docs/shannon_convergence.md).
+      convergence_packings:
+        type: array
+        default: []
+        description: >
+          The packings of the convergence of H(n) with m and n (rule
+          study_shannon_convergence, analysis/studies/shannon_convergence.py,
+          docs/shannon_convergence.md), each with its own sample sizes.
+        items:
+          type: object
+          additionalProperties: false
+          required: [folder, m_max, n_max]
+          properties:
+            folder:
+              type: string
+              minLength: 1
+              pattern: "^[^{}]+$"
+              description: A packing folder, results_dir/packing/<sp>.
+            m_max:
+              type: integer
+              minimum: 1
+              maximum: 100000000
+              description: The primary reading at m = 1e4 .. m_max random points.
+            n_max:
+              type: integer
+              minimum: 1
+              maximum: 16
+              description: Cluster sizes 1..n_max.
+            m_readings:
+              type: integer
+              minimum: 0
+              maximum: 100000000
+              default: 0
+              description: The three alternative readings at this m (0 skips them).
+            m_big:
+              type: integer
+              minimum: 0
+              maximum: 1000000000
+              default: 0
+              description: This many points at n = 9, 10 only (0 skips them).
