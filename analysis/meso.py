@@ -101,10 +101,13 @@ Z -> 6; it is below the resolution h_z of the state space once 6 - Z < h_z.)
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
 from scipy import integrate, special
+
+log = logging.getLogger(__name__)
 
 #: w(z) = A_W V_g / z, the mesoscopic free volume (paper: w(z) = 2 sqrt(3) V_g / z).
 A_W = 2.0 * math.sqrt(3.0)
@@ -332,3 +335,76 @@ def zero_crossing(h_z: float, normalisation: str, Z: float = Z_MIN):
     log_c = log_normalisation(Z, h_z, normalisation)
     x_star = W_SLOPE_RCP * math.exp(-1.0 - log_c - 6.0 * math.log(h_z))
     return x_star, PHI_RCP**2 * x_star
+
+
+#: Columns of meso.csv (declared with units in analysis.tables).
+MESO_COLUMNS = ["Z", "h_z", "X", "phi", "s_meso"]
+
+
+def _version() -> str:
+    import analysis
+
+    return analysis.__version__
+
+
+def meso_table(Z, h_z: float, X_min: float, X_max: float, n_X: int, normalisation: str):
+    """The theory table of rule meso: (DataFrame with ``MESO_COLUMNS``, provenance dict);
+    s_meso and phi on a log grid of X for each Z, with the X -> inf limits and the zero
+    crossing of s_meso (the equations are in the provenance).
+
+    Z : list of coordinations in [4, 6]; h_z in (0, 1); X_min < X_max, both > 0; n_X >= 2
+    (the ``meso`` section, validated by the schema and ``analysis.campaign.CROSS_KEY_RULES``).
+    """
+    import pandas as pd
+
+    Z = [float(z) for z in np.atleast_1d(Z)]
+    X = np.geomspace(X_min, X_max, int(n_X))
+    tables, limits = [], []
+    for z in Z:
+        phi, s = meso_state(X, z, h_z, normalisation)
+        tables.append(pd.DataFrame({"Z": z, "h_z": h_z, "X": X, "phi": phi, "s_meso": s}))
+        limits.append(
+            {
+                "Z": z,
+                "ln_C": log_normalisation(z, h_z, normalisation),
+                "phi_X_inf_exact": phi_loose_limit(z, h_z),
+                "phi_X_inf_mean_z_form": phi_loose_mean_z(z, h_z),
+                "mean_z_X_inf": mean_z_loose(z, h_z),
+                "s_X_inf": s_loose_limit(z, h_z, normalisation),
+            }
+        )
+        log.info(
+            "Z=%g: phi from %.5f (X=%g) to %.5f (X=%g); s_meso from %.4g to %.4g",
+            z, phi[0], X[0], phi[-1], X[-1], s[0], s[-1],
+        )  # fmt: skip
+    x_star, dphi_star = zero_crossing(h_z, normalisation, Z=Z[0])
+    provenance = {
+        "step": "meso",
+        "analysis_version": _version(),
+        "units": {"X": "V_g / lambda", "s_meso": "lambda", "phi": "1"},
+        "equations": {
+            "w": "w(z) = 2 sqrt(3) V_g / z",
+            "g": "g(z) = C h_z^z on z in [Z, 6]",
+            "s_meso": "s = <w>/X + ln int_Z^6 g(z) exp(-w(z)/X) dz  (Eq. 5, lambda = 1)",
+            "phi": "phi = V_g / (V_g + <w>)",
+            "Z=6": "single state at z = 6 of weight g(6) h_z",
+            "quadrature": "scipy.integrate.quad (QAGP), exponent shifted by its maximum, "
+            "break points at the peak +- sigma 4^k",
+        },
+        "config": {
+            "Z": Z,
+            "h_z": h_z,
+            "X_min": X_min,
+            "X_max": X_max,
+            "n_X": int(n_X),
+            "normalisation": normalisation,
+        },
+        "phi_rcp_theory": PHI_RCP,
+        "zero_crossing_leading_order": {
+            "X_star": x_star,
+            "phi_rcp_minus_phi_star": dphi_star,
+            "formula": "X* = |w'(6)| / (e C h^6), dphi* = phi_RCP^2 X*",
+        },
+        "limits": limits,
+    }
+    return pd.concat(tables, ignore_index=True)[MESO_COLUMNS], provenance

@@ -15,7 +15,7 @@ import numpy as np
 
 from analysis import meso
 from analysis.campaign import validate_config
-from analysis.steps.meso import compute_meso_table
+from analysis.meso import meso_table
 
 NORM = validate_config({})["meso"]["normalisation"]
 
@@ -40,7 +40,7 @@ def trapezoid(X, Z, h, n=400_001):
 
 def main():
     Z = [4.0, 4.5, 5.0, 5.5, 6.0]
-    t = best_of(lambda: compute_meso_table(Z, 0.01, 1e-6, 1e6, 481, NORM))
+    t = best_of(lambda: meso_table(Z, 0.01, 1e-6, 1e6, 481, NORM))
     n_eval = 4 * 481  # Z = 6 is closed form
     print(f"meso table, 5 Z x 481 X: {t:.3f} s  ({t / n_eval * 1e6:.0f} us per (Z, X) point)")
     worst_phi = worst_s = 0.0

@@ -12,7 +12,6 @@ import pytest
 from analysis import comparison, meso
 from analysis.campaign import validate_config
 from analysis.steps import report
-from analysis.steps.meso import compute_meso_table
 
 
 def fig_b(fl: dict) -> dict:
@@ -65,7 +64,7 @@ def rlp_table(phi_rlp=0.56):
 
 
 def meso_table():
-    return compute_meso_table([4.0, 5.0, 6.0], 0.01, 1e-6, 1e2, 81, "states")[0]
+    return meso.meso_table([4.0, 5.0, 6.0], 0.01, 1e-6, 1e2, 81, "states")[0]
 
 
 def by_key(df):
