@@ -497,12 +497,15 @@ def _same_Gamma(a: float, b: float) -> bool:
 
 
 def _rule_timestep_by_Gamma(config: dict) -> list[str]:
-    gammas = [e["Gamma"] for e in config["protocol"]["timestep_by_Gamma"]]
-    dup = sorted({g for g in gammas if sum(_same_Gamma(g, h) for h in gammas) > 1})
+    keys = [(e["Gamma"], e["mu_min"]) for e in config["protocol"]["timestep_by_Gamma"]]
+    dup = sorted(
+        {(g, m) for g, m in keys if sum(_same_Gamma(g, h) and m == n for h, n in keys) > 1}
+    )
     if dup:
+        given = ", ".join(f"Gamma {g:g} with mu_min {m:g}" for g, m in dup)
         return [
-            f"config key 'protocol.timestep_by_Gamma': Gamma {', '.join(f'{g:g}' for g in dup)} "
-            "given more than once (rule: one timestep per Gamma)"
+            f"config key 'protocol.timestep_by_Gamma': {given} given more than once "
+            "(rule: one timestep per Gamma and mu_min)"
         ]
     return []
 
@@ -614,13 +617,18 @@ def lammps_xmu(mu: float) -> float:
     return LAMMPS_XMU_MAX if mu > LAMMPS_XMU_MAX else float(mu)
 
 
-def timestep(protocol: dict, Gamma: float) -> float:
-    """MD timestep in t0 of a packing at rate Gamma: ``protocol.timestep_by_Gamma``'s entry
-    for that Gamma (``_same_Gamma``), else ``protocol.timestep``."""
-    for entry in protocol["timestep_by_Gamma"]:
-        if _same_Gamma(entry["Gamma"], Gamma):
-            return float(entry["timestep"])
-    return float(protocol["timestep"])
+def timestep(protocol: dict, Gamma: float, mu: float) -> float:
+    """MD timestep in t0 of a packing at rate Gamma and friction mu: of the
+    ``protocol.timestep_by_Gamma`` entries for that Gamma (``_same_Gamma``) with
+    ``mu >= mu_min``, the one with the largest ``mu_min``; else ``protocol.timestep``."""
+    match = [
+        e
+        for e in protocol["timestep_by_Gamma"]
+        if _same_Gamma(e["Gamma"], Gamma) and mu >= e["mu_min"]
+    ]
+    if not match:
+        return float(protocol["timestep"])
+    return float(max(match, key=lambda e: e["mu_min"])["timestep"])
 
 
 def fluid_times(protocol: dict, phi_i: float) -> dict[str, float]:
@@ -659,7 +667,7 @@ def packing_params(config: dict, sp: dict[str, Any]) -> dict[str, Any]:
         "nu": mat["poisson_ratio"],
         "rho": mat["density"],
         "e_rest": mat["restitution"],
-        "dt_t0": timestep(proto, sp["Gamma"]),
+        "dt_t0": timestep(proto, sp["Gamma"], sp["mu"]),
         "skin_d": proto["neighbor_skin"],
         "gas_dt_t0": proto["gas_timestep"],
         "gas_skin_d": proto["gas_neighbor_skin"],

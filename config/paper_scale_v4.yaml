@@ -12,11 +12,12 @@
 # compression from a dilute gas does not bring a frictional line nearer RCP than ~0.61, so
 # 1e-3 is not run and 3e-5 fills the gap (pilot: docs/loose_end/README.md, "Dense end").
 # dt = 1.0 t0, 0.5 t0 at the fastest rate (version 2 lost atoms there at 1.0 t0).
-# Known problem (22 Dec 2026): mu = 1 and mu = inf at Gamma = 3e-5 and 1e-5 lose atoms at
-# dt = 1.0 t0 (seeds 1 and 2), deterministically from their first checkpoint: p* jumps from
-# 1.7e-6 to 1.3e-3 within 10 steps, with "Dangerous builds = 2" at the skin of 0.1 d. One
-# rerun of the failing segment with protocol.neighbor_skin 0.2 d passed that step. The fix
-# (a wider skin, or dt 0.5 t0 at these rates) remakes the finished packings it touches.
+# mu >= 1 at Gamma = 3e-5 and 1e-5 runs at dt = 0.5 t0 too: at 1.0 t0, 7 of those 12
+# packings lost atoms in the gas (phi ~ 0.48), deterministically: p* jumped from 1.7e-6 to
+# 1.3e-3 within 10 steps, and the neighbour list was rebuilt on consecutive steps
+# ("Dangerous builds"), so grains were already moving 0.05 d per step. mu = 0.1 and 0.3
+# never did: below mu ~ 1 the sliding limit bounds the tangential force, whose damping
+# mode is the contact's stiffest. The same failing segment at dt = 0.5 t0 ran clean.
 # Cost estimate (BENCHMARKS.md): about 8 core-hours. Put results_dir outside the work tree
 # so that a later session resumes it.
 sweep:
@@ -33,7 +34,10 @@ jamming:
 protocol:
   checkpoint_every: 100000
   timestep: 1.0
-  timestep_by_Gamma: [{Gamma: 1.0e-4, timestep: 0.5}]
+  timestep_by_Gamma:
+    - {Gamma: 1.0e-4, timestep: 0.5}
+    - {Gamma: 3.0e-5, mu_min: 1.0, timestep: 0.5}
+    - {Gamma: 1.0e-5, mu_min: 1.0, timestep: 0.5}
 lammps:
   runtime_minutes: 600
   mem_mb: 4000

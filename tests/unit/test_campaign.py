@@ -177,6 +177,30 @@ def test_timestep_by_Gamma_overrides_only_its_rate(config):
     assert before["fast"]["deck"]["dt_t0"] == config["protocol"]["timestep"]
 
 
+def test_timestep_by_Gamma_mu_min_overrides_only_its_frictions(config):
+    """An entry with mu_min reaches only the packings at its Gamma with mu >= mu_min; of
+    several matching entries the largest mu_min wins; a repeated (Gamma, mu_min) is an
+    error that names the key."""
+    other = copy.deepcopy(config)
+    other["protocol"]["timestep_by_Gamma"] = [
+        {"Gamma": 1.0e-5, "timestep": 0.8},
+        {"Gamma": 1.0e-5, "mu_min": 1.0, "timestep": 0.5},
+        {"Gamma": 1.0e-5, "mu_min": 2.0, "timestep": 0.25},
+    ]
+    validate_config(other)
+    point = {"Gamma": 1e-5, "phi_i": 0.4, "N": 100, "seed": 1}
+    dt = {
+        mu: packing_params(other, dict(point, mu=mu))["deck"]["dt_t0"]
+        for mu in (0.3, 1.0, 2.0, math.inf)
+    }
+    assert dt == {0.3: 0.8, 1.0: 0.5, 2.0: 0.25, math.inf: 0.25}
+    fast = dict(point, Gamma=1e-4, mu=math.inf)
+    assert packing_params(other, fast) == packing_params(config, fast)
+    other["protocol"]["timestep_by_Gamma"].append({"Gamma": 1.0e-5, "mu_min": 1.0, "timestep": 0.4})
+    with pytest.raises(ConfigError, match=r"protocol\.timestep_by_Gamma.*mu_min 1"):
+        validate_config(other)
+
+
 def test_all_config_files_are_valid():
     for path in [ROOT / "config.yaml", *sorted((ROOT / "config").glob("*.yaml"))]:
         with open(path) as fh:

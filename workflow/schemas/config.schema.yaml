@@ -422,8 +422,15 @@ properties:
           Timesteps for particular rates, overriding `timestep` for the state points at that
           Gamma, e.g. `[{Gamma: 1.0e-4, timestep: 0.5}]`: the fastest compression has the
           hardest impacts, and at N = 10^4, mu = inf, Gamma = 1e-4 LAMMPS loses atoms at
-          1.0 t0, which is stable at 1e-5 (docs/paper_scale/README.md). Each Gamma at most
-          once; a Gamma not in the sweep is ignored.
+          1.0 t0, which is stable at 1e-5 (docs/paper_scale/README.md). An entry with
+          `mu_min` applies only to the packings at that Gamma with mu >= mu_min, e.g.
+          `{Gamma: 1.0e-5, mu_min: 1.0, timestep: 0.5}`: with mu >= 1 the sliding limit
+          no longer bounds the tangential force, whose damping mode (gamma_t = gamma_n/2,
+          times 7/2 for the rolling inertia) is the stiffest of the contact, and at N = 10^4,
+          drag 3, LAMMPS lost atoms at mu = 1 and inf, Gamma = 3e-5 and 1e-5, at 1.0 t0
+          (config/paper_scale_v4.yaml). Where several entries match, the one with the
+          largest mu_min wins. Each (Gamma, mu_min) at most once; a Gamma not in the sweep
+          is ignored.
         items:
           type: object
           additionalProperties: false
@@ -434,6 +441,14 @@ properties:
               exclusiveMinimum: 0
               maximum: 1.0
               description: A compression rate of the sweep.
+            mu_min:
+              type: number
+              minimum: 0
+              maximum: 1.0e+12
+              default: 0.0
+              description: >
+                The entry applies to the packings at its Gamma with mu >= mu_min (0: every
+                mu; finite, so mu = inf alone is reached by a large mu_min).
             timestep:
               type: number
               exclusiveMinimum: 0
