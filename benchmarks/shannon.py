@@ -33,6 +33,7 @@ from analysis import shannon as sh
 from analysis.campaign import validate_config
 from analysis.packing import Packing
 from analysis.shannon import estimator_options, growth_options
+from analysis.studies.shannon_intensivity import jittered_fcc, study_shannon_intensivity
 from analysis.voronoi import voronoi_network
 
 #: The schema defaults of the shannon section: growth and estimator options.
@@ -42,16 +43,6 @@ EST = estimator_options(SH)
 
 N_MAX = 12
 M = 1_000_000
-
-
-def jittered_fcc(n_target: int, rng) -> Packing:
-    cells = round((n_target / 4) ** (1 / 3))
-    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
-    grid = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 3)
-    pos = (grid[:, None, :] + basis[None]).reshape(-1, 3)
-    pos = pos + 0.3 * rng.standard_normal(pos.shape)
-    box = np.full(3, float(cells))
-    return Packing(pos % box, np.full(len(pos), 0.3), np.zeros(3), box)
 
 
 def run_case(name: str, packing: Packing, m: int = M) -> None:
@@ -174,62 +165,13 @@ def compare(folder, old_commit: str = "69cc661", repeats: int = 2) -> None:
             print(f"|   {rd} | | | {s_:.4f} | {e_:.4f} | |")
 
 
-def intensivity(out_csv, *folders, m: int = 100_000, sizes=(2048, 10976, 50000)) -> None:
-    """H(n), dH(n) and s of each cluster rule against N (docs/shannon.md, intensivity).
-
-    Cases: a stand-in with no packing behind it, the Voronoi network of an FCC lattice
-    with a 0.3 a Gaussian jitter (mean degree ~15, like a packing's 14.3) at each N of
-    ``sizes`` (N = 4 c^3 nearest to the target), and the given packing folders. Rules:
-    random_point and grown (boundary grains) on the Voronoi network, m draws each, the
-    schema's estimator (s = plateau of dH over s_window, s_lo..s_hi over the windows).
-    Writes one row per case, rule and n to out_csv and prints the summary per case.
-    """
-    import pandas as pd
-
-    from analysis.io import read_packing
-
-    cases = [(f"jittered FCC N~{n}", jittered_fcc(n, np.random.default_rng(n))) for n in sizes]
-    cases += [(str(f), read_packing(f)) for f in folders]
-    rows = []
-    print("| case | N | rule | s | s_err | s_lo | s_hi | n_hi | converged | CPU s |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for k, (name, packing) in enumerate(cases):
-        pairs, _ = voronoi_network(packing, min_face_area=0.0)
-        for rule in ("random_point", "grown"):
-            rng = np.random.default_rng([20100, k, rule == "grown"])
-            c0 = time.process_time()
-            res = sh.shannon_entropy(
-                pairs, packing.positions, packing.box_length, range(1, N_MAX + 1),
-                rule=rule, m=m, rng=rng, **GROW, **EST,
-            )  # fmt: skip
-            cpu = time.process_time() - c0
-            print(
-                f"| {name} | {packing.N} | {rule} | {res.s:.4f} | {res.s_err:.4f} | "
-                f"{res.s_lo:.4f} | {res.s_hi:.4f} | {res.n_hi} | {res.converged} | {cpu:.1f} |"
-            )
-            for j in range(len(res.n)):
-                rows.append(
-                    dict(
-                        case=name,
-                        N=packing.N,
-                        rule=rule,
-                        m=m,
-                        n=int(res.n[j]),
-                        classes=int(res.classes[j]),
-                        m_eff=int(res.m_eff[j]),
-                        H=res.H[j],
-                        H_err=res.H_err[j],
-                        dH=res.dH[j],
-                        dH_err=res.dH_err[j],
-                        in_window=bool(res.n_lo is not None and res.n_lo <= res.n[j] <= res.n_hi),
-                        s=res.s,
-                        s_err=res.s_err,
-                        s_lo=res.s_lo,
-                        s_hi=res.s_hi,
-                        converged=res.converged,
-                    )  # fmt: skip
-                )
-    pd.DataFrame(rows).to_csv(out_csv, index=False)
+def intensivity(out_csv, *folders) -> None:
+    """The intensivity study (rule study_shannon_intensivity) with the schema's defaults on
+    the given packing folders, written to out_csv."""
+    st = validate_config({})["studies"]
+    study_shannon_intensivity(
+        folders, st["intensivity_fcc_sizes"], st["intensivity_m"], SH, out_csv
+    )
 
 
 def main() -> None:

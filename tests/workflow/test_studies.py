@@ -34,6 +34,7 @@ from analysis.studies import (
     seeds,
     shannon_calibration,
     shannon_convergence,
+    shannon_intensivity,
     sigma2_form,
     status,
 )
@@ -308,6 +309,29 @@ def test_shannon_calibration_same_s_on_every_grid(results, tmp_path):
     assert np.ptp(one.s) == 0  # the blocks change the error, not s
     assert (one.s_err > 0).all() and 0.3 < one.s.iloc[0] < 3
     assert "needs >= 3 replicas" in out.read_text()
+
+
+def test_shannon_intensivity_rows_and_the_intensive_stand_in(results, tmp_path):
+    """The intensivity study: both rules for each case (the stand-in at each size, N =
+    4 c^3, then the tiny packing), n = 1..n_max; a single grain is one class; the increments
+    of the stand-in do not depend on N (within 4 errors at n <= 6, where both boxes resolve
+    the clusters); the same call gives the same table."""
+    cfg = validate_config({"shannon": {"n_max": 9, "s_n": 7, "s_window": [7, 9]}})["shannon"]
+    folder = str(results / "packing" / SP)
+    table, again = tmp_path / "int.csv", tmp_path / "int2.csv"
+    for out in (table, again):
+        shannon_intensivity.study_shannon_intensivity([folder], [500, 2048], 20_000, cfg, out)
+    assert table.read_bytes() == again.read_bytes()
+    df = pd.read_csv(table)
+    assert list(dict.fromkeys(df.case)) == ["jittered FCC N~500", "jittered FCC N~2048", folder]
+    assert sorted(df.N.unique()) == [250, 500, 2048]
+    for (_, rule), g in df.groupby(["case", "rule"]):
+        assert rule in ("random_point", "grown") and list(g.n) == list(range(1, 10))
+    assert np.allclose(df[df.n == 1].H, 0.0) and (df[df.n == 1].classes == 1).all()
+    fcc = df[df.case.str.startswith("jittered") & df.n.between(3, 6)]
+    small, large = (fcc[fcc.N == n].set_index(["rule", "n"]) for n in (500, 2048))
+    gap = (small.dH - large.dH).abs() / np.hypot(small.dH_err, large.dH_err)
+    assert (gap < 4).all(), gap
 
 
 def test_shannon_convergence_rows_of_the_tiny_packing(results, tmp_path):

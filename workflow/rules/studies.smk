@@ -399,3 +399,22 @@ rule study_shannon_convergence:
         shannon=config["shannon"],
     script:
         "../scripts/study_shannon_convergence.py"
+
+
+rule study_shannon_intensivity:
+    """H(n), dH(n) and s of each cluster rule against N (docs/shannon.md)."""
+    input:
+        [f"{p}/final.dump" for p in STUDIES["intensivity_packings"]],
+    output:
+        table=f"{STUDIES_OUT}/shannon_intensivity.csv",
+    log:
+        f"{RESULTS}/logs/study_shannon_intensivity.log",
+    conda:
+        "../envs/jammed.yaml"
+    params:
+        packings=STUDIES["intensivity_packings"],
+        fcc_sizes=STUDIES["intensivity_fcc_sizes"],
+        m=STUDIES["intensivity_m"],
+        shannon=config["shannon"],
+    script:
+        "../scripts/study_shannon_intensivity.py"

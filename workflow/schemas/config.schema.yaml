@@ -1554,6 +1554,27 @@ properties:
         description: >
           Packing folders (results_dir/packing/<sp>) of the replicas of the Shannon error
           calibration (rule study_shannon_calibration, docs/shannon_convergence.md).
+      intensivity_packings:
+        type: array
+        default: []
+        items: {type: string, minLength: 1, pattern: "^[^{}]+$"}
+        description: >
+          Packing folders (results_dir/packing/<sp>) of the intensivity of H(n), dH(n) and
+          s against N (rule study_shannon_intensivity,
+          analysis/studies/shannon_intensivity.py, docs/shannon.md).
+      intensivity_fcc_sizes:
+        type: array
+        default: [2048, 10976, 50000]
+        items: {type: integer, minimum: 32, maximum: 10000000}
+        description: >
+          Target sizes N of the jittered-FCC stand-in of rule study_shannon_intensivity
+          (N = 4 c^3 nearest each; empty: real packings only).
+      intensivity_m:
+        type: integer
+        minimum: 1000
+        maximum: 100000000
+        default: 100000
+        description: Draws per cluster rule and case of rule study_shannon_intensivity.
       convergence_packings:
         type: array
         default: []
