@@ -142,26 +142,9 @@ def newest_checkpoint(work: Path) -> tuple[int, str, str] | None:
     one more segment and gives the same packing. File names are relative to ``work``,
     where LAMMPS runs.
     """
-    found = []
-    for slot in CHECKPOINT_SLOTS:
+    for k, slot in _complete_checkpoints(work):
         restart, state, record = _checkpoint_files(work, slot)
-        if not (state.is_file() and restart.is_file()):
-            continue
-        k = _complete_k(state)
-        if k is not None:
-            found.append((k, slot))
-    for k, slot in sorted(found, reverse=True):
-        restart, state, record = _checkpoint_files(work, slot)
-        sums = f"{k} {sha256_file(restart)} {sha256_file(state)}"
-        try:
-            recorded = record.read_text().strip()
-        except OSError:
-            recorded = ""
-        if recorded.split(" ", 1)[0] != str(k):  # not seen yet (or a stale record): record
-            with atomic_output(record, checksum=False) as tmp:
-                tmp.write_text(sums + "\n")
-            return k, restart.name, state.name
-        if recorded == sums:
+        if _intact(k, restart, state, record):
             return k, restart.name, state.name
         log.warning(
             "checkpoint %d (%s) differs from its checksum (%s): set aside, falling back to "
@@ -173,6 +156,36 @@ def newest_checkpoint(work: Path) -> tuple[int, str, str] | None:
         for path in (restart, state, record):
             os.replace(path, path.with_name(path.name + ".bad"))
     return None
+
+
+def _complete_checkpoints(work: Path) -> list[tuple[int, str]]:
+    """(K, slot) of the complete checkpoints in ``work`` (restart and state file present,
+    the state ending with ``# complete checkpoint K``), newest first."""
+    found = []
+    for slot in CHECKPOINT_SLOTS:
+        restart, state, _ = _checkpoint_files(work, slot)
+        if not (state.is_file() and restart.is_file()):
+            continue
+        k = _complete_k(state)
+        if k is not None:
+            found.append((k, slot))
+    return sorted(found, reverse=True)
+
+
+def _intact(k: int, restart: Path, state: Path, record: Path) -> bool:
+    """Whether checkpoint K's files match its record ``K sha_restart sha_state``; a
+    checkpoint not seen yet (no record, or a stale one of another K) is recorded now and
+    counts as intact."""
+    sums = f"{k} {sha256_file(restart)} {sha256_file(state)}"
+    try:
+        recorded = record.read_text().strip()
+    except OSError:
+        recorded = ""
+    if recorded.split(" ", 1)[0] != str(k):  # not seen yet (or a stale record): record
+        with atomic_output(record, checksum=False) as tmp:
+            tmp.write_text(sums + "\n")
+        return True
+    return recorded == sums
 
 
 def resume_stamp(params: dict[str, Any], lammps: dict[str, Any], deck_hash: str) -> dict:
@@ -542,20 +555,7 @@ def _run_segments(work, sp_id, params, lammps, gas, ckpt, attempts):
     # Every LAMMPS run starts from a checkpoint (or the gas) and ends at the next one; paths
     # are relative to the work folder, so spaces in them never reach a LAMMPS command line.
     while True:
-        segment = len(list(work.glob("log.lammps.*")))
-        lammps_log = work / f"log.lammps.{segment}"
-        extra = {
-            "outdir": "staging",
-            "workdir": ".",
-            "segmented": 1,
-            "restart": 1 if ckpt else 0,
-            "resume": ckpt[1] if ckpt else "none",
-            "resume_state": ckpt[2] if ckpt else "none",
-            "gas_file": "gas.restart" if gas is not None else "none",
-        }
-        cmd = lammps_command(params["deck"], lammps, Path("jam.in"), extra)
-        cmd += ["-log", lammps_log.name]
-        log.info("%s: segment %d: %s", sp_id, segment, shlex.join(cmd))
+        cmd, lammps_log = _segment_command(work, sp_id, params, lammps, gas, ckpt)
         returncode = run_lammps(cmd, env, work)
         attempt["wall_time_s"] = time.time() - t_start
         (work / "attempts.json").write_text(json.dumps(attempts, indent=2))
@@ -576,6 +576,26 @@ def _run_segments(work, sp_id, params, lammps, gas, ckpt, attempts):
         ckpt = new
 
 
+def _segment_command(work, sp_id, params, lammps, gas, ckpt) -> tuple[list[str], Path]:
+    """The LAMMPS command of the next segment (resumed from ``ckpt``, or from the gas when
+    it is None) and its log file ``log.lammps.<segment>`` in ``work``."""
+    segment = len(list(work.glob("log.lammps.*")))
+    lammps_log = work / f"log.lammps.{segment}"
+    extra = {
+        "outdir": "staging",
+        "workdir": ".",
+        "segmented": 1,
+        "restart": 1 if ckpt else 0,
+        "resume": ckpt[1] if ckpt else "none",
+        "resume_state": ckpt[2] if ckpt else "none",
+        "gas_file": "gas.restart" if gas is not None else "none",
+    }
+    cmd = lammps_command(params["deck"], lammps, Path("jam.in"), extra)
+    cmd += ["-log", lammps_log.name]
+    log.info("%s: segment %d: %s", sp_id, segment, shlex.join(cmd))
+    return cmd, lammps_log
+
+
 def _read_staging(staging: Path, sp_id: str, params) -> dict[str, float]:
     """The final state LAMMPS wrote into ``staging/``, checked: every output file there and
     the state point's N atoms in final.dump."""
@@ -590,18 +610,48 @@ def _read_staging(staging: Path, sp_id: str, params) -> dict[str, float]:
     return final
 
 
+#: The units of summary.json's quantities (its ``"units"``).
+SUMMARY_UNITS = {
+    "pressure": "Pa",
+    "pstar": "p/G",
+    "kinetic_energy_star": "E_kin/(N V_g G)",
+    "net_force_star": "<|F_i|>/(G d^2), mean net force on a grain",
+}
+
+
 def _packing_summary(work, sp_id, params, gas_record, deck, attempts, cmd, first_log,
                      config_snapshot) -> dict:  # fmt: skip
     """``summary.json`` of a finished packing, from ``staging/`` and the attempts."""
     staging = work / "staging"
     final = _read_staging(staging, sp_id, params)
     sp = params["state_point"]
-    material_G = params["deck"]["G"]
-    wall = sum(a["wall_time_s"] for a in attempts)
     return {
         **{k: sp[k] for k in STATE_POINT_COLUMNS},
         "xmu": params["deck"]["mu"],
         "id": sp_id,
+        **_jammed_state(final, params["deck"]["G"]),
+        "gas": (
+            _gas_summary(gas_record) if gas_record is not None else _own_gas_summary(work, deck)
+        ),
+        "wall_time_s": sum(a["wall_time_s"] for a in attempts),
+        "attempts": len(attempts),
+        "resumed": any(a["resumed_from_checkpoint"] is not None for a in attempts),
+        "segments": len(list(work.glob("log.lammps.*"))),
+        "units": dict(SUMMARY_UNITS),
+        "lammps": _lammps_summary(final, first_log, deck, cmd),
+        "attempt_log": attempts,
+        "checksums": {name: sha256_file(staging / name) for name in OUTPUT_FILES},
+        "params": params,
+        "versions": versions(),
+        "config": config_snapshot or {},
+    }
+
+
+def _jammed_state(final: dict[str, float], material_G: float) -> dict:
+    """The jammed state of summary.json from jam.in's final state (``read_final_state``):
+    pressure = p* G (Pa, G the material's shear modulus), p*, e*, f* (``SUMMARY_UNITS``),
+    the MD steps, the refinements and LAMMPS' phi."""
+    return {
         "pressure": final["pstar"] * material_G,
         "pstar": final["pstar"],
         "kinetic_energy_star": final["estar"],
@@ -609,36 +659,23 @@ def _packing_summary(work, sp_id, params, gas_record, deck, attempts, cmd, first
         "md_steps": int(final["step"]),
         "refinements": int(final["refinements"]),
         "phi_lammps": final["phi"],
-        "gas": (
-            _gas_summary(gas_record) if gas_record is not None else _own_gas_summary(work, deck)
-        ),
-        "wall_time_s": wall,
-        "attempts": len(attempts),
-        "resumed": any(a["resumed_from_checkpoint"] is not None for a in attempts),
-        "segments": len(list(work.glob("log.lammps.*"))),
-        "units": {
-            "pressure": "Pa",
-            "pstar": "p/G",
-            "kinetic_energy_star": "E_kin/(N V_g G)",
-            "net_force_star": "<|F_i|>/(G d^2), mean net force on a grain",
-        },
-        "lammps": {
-            "version": lammps_version(first_log),
-            # jam.in and its include, as deck.sha256 (the gas's deck is under "gas")
-            "deck_sha256": deck_sha256(deck),
-            "Kn": final["Kn"],
-            "Kt": final["Kt"],
-            "gamma_n": final["gamma_n"],
-            "gamma_t": final["gamma_t"],
-            "t0": final["t0"],
-            "xmu": final["xmu"],
-            "command": shlex.join(cmd),
-        },
-        "attempt_log": attempts,
-        "checksums": {name: sha256_file(staging / name) for name in OUTPUT_FILES},
-        "params": params,
-        "versions": versions(),
-        "config": config_snapshot or {},
+    }
+
+
+def _lammps_summary(final: dict[str, float], first_log: Path, deck: Path, cmd) -> dict:
+    """summary.json's ``"lammps"``: the version (from the first segment's log), the deck's
+    sha256, the contact law jam.in ran (its final state) and the last segment's command."""
+    return {
+        "version": lammps_version(first_log),
+        # jam.in and its include, as deck.sha256 (the gas's deck is under "gas")
+        "deck_sha256": deck_sha256(deck),
+        "Kn": final["Kn"],
+        "Kt": final["Kt"],
+        "gamma_n": final["gamma_n"],
+        "gamma_t": final["gamma_t"],
+        "t0": final["t0"],
+        "xmu": final["xmu"],
+        "command": shlex.join(cmd),
     }
 
 
@@ -724,28 +761,8 @@ def gas(out_dir, work_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -
     """
     out_dir, work = Path(out_dir).resolve(), Path(work_dir).resolve()
     with work_lock(work, gas_id):
-        files = deck_files(deck, GAS_INCLUDES)
-        digest = deck_sha256(files=files)
-        if work.exists():
-            shutil.rmtree(work)
-        (work / "staging").mkdir(parents=True)
-        for name, text in files.items():
-            (work / name).write_text(text)
-        extra = {"outdir": "staging", "workdir": ".", "gas_out": "gas.restart", "gas_write": 1}
-        cmd = lammps_command(params["gas"], lammps, Path(Path(deck).name), extra)
-        cmd += ["-log", "log.lammps"]
-        log.info("%s: %s", gas_id, shlex.join(cmd))
-        env = dict(os.environ, OMP_NUM_THREADS=str(lammps["omp_threads"]))
-        t_start = time.time()
-        returncode = run_lammps(cmd, env, work)
-        wall = time.time() - t_start
-        lammps_log = work / "log.lammps"
+        cmd, wall, digest = _run_gas(work, gas_id, params, lammps, deck)
         restart = work / "staging" / "gas.restart"
-        if returncode != 0 or not restart.is_file():
-            raise PackingFailed(
-                f"gas {gas_id}: {_failure_reason(lammps_log, returncode or 5)}"
-                f" (LAMMPS log: {lammps_log})"
-            )
         record = {
             "id": gas_id,
             "params": params,
@@ -754,7 +771,7 @@ def gas(out_dir, work_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -
             "checksums": {"gas.restart": sha256_file(restart)},
             "wall_time_s": wall,
             "lammps": {
-                "version": lammps_version(lammps_log),
+                "version": lammps_version(work / "log.lammps"),
                 "deck_sha256": digest,
                 "command": shlex.join(cmd),
             },
@@ -766,6 +783,34 @@ def gas(out_dir, work_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -
         shutil.rmtree(work, ignore_errors=True)
         log.info("%s: gas made in %.1f s", gas_id, wall)
         return record
+
+
+def _run_gas(work: Path, gas_id: str, params, lammps, deck: Path) -> tuple[list[str], float, str]:
+    """Run gas.in once in a fresh ``work`` (we hold its lock), writing
+    ``staging/gas.restart``; (the command, its wall time in s, the sha256 of gas.in and its
+    includes). Raises ``PackingFailed`` naming the gas when LAMMPS fails or writes no gas."""
+    files = deck_files(deck, GAS_INCLUDES)
+    digest = deck_sha256(files=files)
+    if work.exists():
+        shutil.rmtree(work)
+    (work / "staging").mkdir(parents=True)
+    for name, text in files.items():
+        (work / name).write_text(text)
+    extra = {"outdir": "staging", "workdir": ".", "gas_out": "gas.restart", "gas_write": 1}
+    cmd = lammps_command(params["gas"], lammps, Path(Path(deck).name), extra)
+    cmd += ["-log", "log.lammps"]
+    log.info("%s: %s", gas_id, shlex.join(cmd))
+    env = dict(os.environ, OMP_NUM_THREADS=str(lammps["omp_threads"]))
+    t_start = time.time()
+    returncode = run_lammps(cmd, env, work)
+    wall = time.time() - t_start
+    lammps_log = work / "log.lammps"
+    if returncode != 0 or not (work / "staging" / "gas.restart").is_file():
+        raise PackingFailed(
+            f"gas {gas_id}: {_failure_reason(lammps_log, returncode or 5)}"
+            f" (LAMMPS log: {lammps_log})"
+        )
+    return cmd, wall, digest
 
 
 TABLE_COLUMNS = [
@@ -807,46 +852,64 @@ def packings_table(records, table, homogeneity=(), jamming_point=(), homogeneity
         state.
     """
     from analysis.fluctuations import homogeneous
-    from analysis.jamming_point import JAMMING_POINT_COLUMNS
 
-    rows = [read_json(f) for f in records]
-    df = pd.DataFrame(rows)
-    for col in TABLE_COLUMNS:
-        if col not in df:
-            df[col] = float("nan")
-    df = df[TABLE_COLUMNS].sort_values(STATE_POINT_COLUMNS, kind="stable")
+    df = _packing_rows(records)
     if homogeneity:
-        hom = pd.DataFrame([read_json(f) for f in homogeneity]).rename(columns={"sp": "id"})
-        if "plateau_err" not in hom:  # homogeneity records made before it existed
-            hom["plateau_err"] = float("nan")
-        df = df.merge(hom[["id", *HOMOGENEITY_COLUMNS]], on="id", how="left", validate="1:1")
-    jp = pd.DataFrame([read_json(f) for f in jamming_point]).rename(columns={"sp": "id"})
-    for col in JAMMING_POINT_COLUMNS:
-        if col not in jp:
-            jp[col] = float("nan")
-    jp["id"] = jp["id"].astype(str) if "id" in jp else pd.Series(dtype=str)
-    df = df.merge(jp[["id", *JAMMING_POINT_COLUMNS]], on="id", how="left", validate="1:1")
+        df = df.merge(_homogeneity_rows(homogeneity), on="id", how="left", validate="1:1")
+    df = df.merge(_jamming_point_rows(jamming_point), on="id", how="left", validate="1:1")
     if "plateau" in df:
         df["homogeneous"] = homogeneous(
             df["plateau"], df["plateau_err"], df["N"], homogeneity_sigma
         )
     else:
         df["homogeneous"] = float("nan")
-    write_table(
-        df,
-        table,
-        "packings",
-        {
-            "versions": versions(),
-            "records": [str(f) for f in records],
-            "homogeneity": [str(f) for f in homogeneity],
-            "jamming_point": [str(f) for f in jamming_point],
-            "homogeneous_rule": (
-                "homogeneous = plateau <= plateau_reference(N) + "
-                f"{homogeneity_sigma:g} plateau_err (analysis.fluctuations.homogeneous)"
-            ),
-        },
-    )
+    provenance = _packings_provenance(records, homogeneity, jamming_point, homogeneity_sigma)
+    write_table(df, table, "packings", provenance)
+
+
+def _packing_rows(records) -> pd.DataFrame:
+    """The ``TABLE_COLUMNS`` of the ``characterise.json`` records (NaN for a key a record
+    lacks), sorted by state point."""
+    df = pd.DataFrame([read_json(f) for f in records])
+    for col in TABLE_COLUMNS:
+        if col not in df:
+            df[col] = float("nan")
+    return df[TABLE_COLUMNS].sort_values(STATE_POINT_COLUMNS, kind="stable")
+
+
+def _homogeneity_rows(homogeneity) -> pd.DataFrame:
+    """``id`` and the ``HOMOGENEITY_COLUMNS`` of the ``homogeneity.json`` records."""
+    hom = pd.DataFrame([read_json(f) for f in homogeneity]).rename(columns={"sp": "id"})
+    if "plateau_err" not in hom:  # homogeneity records made before it existed
+        hom["plateau_err"] = float("nan")
+    return hom[["id", *HOMOGENEITY_COLUMNS]]
+
+
+def _jamming_point_rows(jamming_point) -> pd.DataFrame:
+    """``id`` (str) and the ``JAMMING_POINT_COLUMNS`` of the ``jamming_point.json`` records
+    (NaN for a key a record lacks; no rows without records)."""
+    from analysis.jamming_point import JAMMING_POINT_COLUMNS
+
+    jp = pd.DataFrame([read_json(f) for f in jamming_point]).rename(columns={"sp": "id"})
+    for col in JAMMING_POINT_COLUMNS:
+        if col not in jp:
+            jp[col] = float("nan")
+    jp["id"] = jp["id"].astype(str) if "id" in jp else pd.Series(dtype=str)
+    return jp[["id", *JAMMING_POINT_COLUMNS]]
+
+
+def _packings_provenance(records, homogeneity, jamming_point, homogeneity_sigma) -> dict:
+    """packings.csv's provenance: versions, the input records and the homogeneity rule."""
+    return {
+        "versions": versions(),
+        "records": [str(f) for f in records],
+        "homogeneity": [str(f) for f in homogeneity],
+        "jamming_point": [str(f) for f in jamming_point],
+        "homogeneous_rule": (
+            "homogeneous = plateau <= plateau_reference(N) + "
+            f"{homogeneity_sigma:g} plateau_err (analysis.fluctuations.homogeneous)"
+        ),
+    }
 
 
 def phase_diagram(packings_csv, out_png) -> None:
