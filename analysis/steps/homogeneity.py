@@ -116,14 +116,7 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
     fluct = read_json(density)
     for key in ("plateau", "plateau_err"):
         rec[key] = float(fluct[key]) if key in fluct else math.nan
-    gas = state.get("gas") or {}  # packings made before the gas was recorded have none
-    deck = state.get("params", {}).get("deck", {})
-    rec["gas"] = deck.get("gas", "rest") if "params" in state else "external"
-    rec["gas_S_kmin"] = gas.get("S_kmin", math.nan)
-    rec["gas_S_kmin_sd"] = gas.get("S_kmin_sd", math.nan)
-    rec["gas_Q6"] = gas.get("Q6", math.nan)
-    rec["gas_Q6_sd"] = gas.get("Q6_sd", math.nan)
-    rec["gas_snapshots"] = gas.get("snapshots", 0)
+    rec.update(_gas_columns(state))
     rec["provenance"] = {
         "inputs": {
             "dump": str(dump),
@@ -135,6 +128,29 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
         "q6_neighbours": Q6_NEIGHBOURS,
         "versions": versions(),
     }
+    _log_record(rec)
+    atomic_write_json(rec, record)
+
+
+def _gas_columns(state: dict) -> dict[str, Any]:
+    """The ``gas*`` columns of the record from the packing record ``state``: ``gas`` (the
+    protocol's gas, deck param ``gas``; "rest" when the deck params name none, "external"
+    for an imported packing, which has no params) and the gas's statistics of the
+    summary's ``"gas"`` (``gas_structure``; NaN, and 0 snapshots, when it has none)."""
+    gas = state.get("gas") or {}  # packings made before the gas was recorded have none
+    deck = state.get("params", {}).get("deck", {})
+    return {
+        "gas": deck.get("gas", "rest") if "params" in state else "external",
+        "gas_S_kmin": gas.get("S_kmin", math.nan),
+        "gas_S_kmin_sd": gas.get("S_kmin_sd", math.nan),
+        "gas_Q6": gas.get("Q6", math.nan),
+        "gas_Q6_sd": gas.get("Q6_sd", math.nan),
+        "gas_snapshots": gas.get("snapshots", 0),
+    }
+
+
+def _log_record(rec: dict[str, Any]) -> None:
+    """Log the record; warn when the packing's or the gas's Q6 exceeds Q6_AMORPHOUS_MAX."""
     log.info(
         "%s: S_kmin = %.4g +- %.2g over %d vectors, Q6 = %.4f, plateau = %.3f +- %.2g; "
         "gas (%s): S_kmin = %.4g, Q6 = %.4f over %d snapshot(s)",
@@ -154,4 +170,3 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
         if q6 > Q6_AMORPHOUS_MAX:
             log.warning("%s: %s Q6 = %.3f > %.2f: crystalline order?", rec["sp"], what, q6,
                         Q6_AMORPHOUS_MAX)  # fmt: skip
-    atomic_write_json(rec, record)
