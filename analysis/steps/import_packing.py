@@ -34,7 +34,7 @@ from analysis.external import (
     write_packing_dump,
 )
 from analysis.io import atomic_output, atomic_write_json, sha256_file
-from analysis.packing import geometric_contacts, volume_fraction
+from analysis.packing import Packing, geometric_contacts, volume_fraction
 
 log = logging.getLogger(__name__)
 
@@ -100,6 +100,23 @@ def import_packing(source, dump, contacts, summary, entry: dict) -> None:
     log.info(
         "%s: N=%d, %d geometric contacts (gap <= %g d)", source, packing.N, len(pairs), gap_tol
     )
+    record = _summary(source, entry, packing)
+    if not math.isfinite(record["phi_external"]):
+        raise ExternalPackingError(f"{source}: volume fraction is not finite")
+    with atomic_output(dump) as tmp:
+        write_packing_dump(packing, tmp)
+    with atomic_output(contacts) as tmp:
+        write_contacts_dump(packing, pairs, tmp)
+    record["checksums"] = {"final.dump": sha256_file(dump), "contacts.dump": sha256_file(contacts)}
+    atomic_write_json(record, summary)
+
+
+def _summary(source: Path, entry: dict, packing: Packing) -> dict:
+    """summary.json of the imported packing, without the checksums of the dumps: the state
+    point (``mu`` as the entry gives it, else NaN; ``Gamma``, ``phi_i``, ``seed`` NaN; ``N``),
+    ``id``, ``phi_external`` (``analysis.packing.volume_fraction``), ``label`` (the file's
+    stem unless given), ``source`` and the provenance of ``source``."""
+    gap_tol, overlap_tol = entry["gap_tol"], entry["overlap_tol"]
     nan = float("nan")
     mu = nan if entry["mu"] is None else float(entry["mu"])
     record = {"mu": mu, "Gamma": nan, "phi_i": nan, "N": packing.N, "seed": nan}
@@ -120,11 +137,4 @@ def import_packing(source, dump, contacts, summary, entry: dict) -> None:
             "numpy": np.__version__,
         },
     }
-    if not math.isfinite(record["phi_external"]):
-        raise ExternalPackingError(f"{source}: volume fraction is not finite")
-    with atomic_output(dump) as tmp:
-        write_packing_dump(packing, tmp)
-    with atomic_output(contacts) as tmp:
-        write_contacts_dump(packing, pairs, tmp)
-    record["checksums"] = {"final.dump": sha256_file(dump), "contacts.dump": sha256_file(contacts)}
-    atomic_write_json(record, summary)
+    return record
