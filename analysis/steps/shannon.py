@@ -208,18 +208,9 @@ def shannon_tables(
     of every packing) : output paths; config : recorded as provenance.
     """
     Hdf = _read_all(H, [*STATE_POINT_COLUMNS, *H_COLUMNS], "shannon H")
-    E = _read_all(entropy, [*STATE_POINT_COLUMNS, *ENTROPY_COLUMNS], "shannon entropy")
-    for col in ("reason", "n_window"):  # empty strings come back from CSV as NaN
-        E[col] = E[col].astype(object).where(E[col].notna(), "")
+    E = _read_entropy(entropy)
     primary_H = Hdf[Hdf["primary"].astype(bool)].drop(columns="primary")
-    # shannon_entropy.csv: the primary row of each packing first (as before), then one
-    # row per other cluster rule and network (``OWN_ROW_FACTORS``), flagged by `primary`.
-    if "s_window" in E.columns:
-        E["s_window"] = E["s_window"].astype(object).where(E["s_window"].notna(), "")
-        E["boundary"] = E["boundary"].astype(object).where(E["boundary"].notna(), "")
-    is_primary = E["primary"].astype(bool)
-    own = E[~is_primary & E["factor"].isin(OWN_ROW_FACTORS)]
-    primary_E = pd.concat([E[is_primary], own], ignore_index=True)
+    primary_E = _entropy_rows(E)
     provenance = dict(
         step="shannon_tables", inputs=[str(p) for p in [*H, *entropy]], config=config or {}
     )
@@ -227,6 +218,32 @@ def shannon_tables(
     write_table(Hdf.reset_index(drop=True), shannon_readings, "shannon_readings", provenance)
     write_table(primary_E.reset_index(drop=True), shannon_entropy, "shannon_entropy", provenance)
     write_table(E.reset_index(drop=True), shannon_thresholds, "shannon_thresholds", provenance)
+    _log_primary(primary_E)
+
+
+def _read_entropy(entropy) -> pd.DataFrame:
+    """The per-packing ``entropy.csv`` tables, concatenated, with the empty strings of their
+    text columns restored (CSV gives them back as NaN)."""
+    E = _read_all(entropy, [*STATE_POINT_COLUMNS, *ENTROPY_COLUMNS], "shannon entropy")
+    text = ["reason", "n_window"]
+    if "s_window" in E.columns:  # the LIMIT_COLUMNS: tables made before them have none
+        text += ["s_window", "boundary"]
+    for col in text:
+        E[col] = E[col].astype(object).where(E[col].notna(), "")
+    return E
+
+
+def _entropy_rows(E: pd.DataFrame) -> pd.DataFrame:
+    """The rows of shannon_entropy.csv: the primary row of each packing first (as before),
+    then one row per other cluster rule and network (``OWN_ROW_FACTORS``), flagged by
+    ``primary``."""
+    is_primary = E["primary"].astype(bool)
+    own = E[~is_primary & E["factor"].isin(OWN_ROW_FACTORS)]
+    return pd.concat([E[is_primary], own], ignore_index=True)
+
+
+def _log_primary(primary_E: pd.DataFrame) -> None:
+    """One log line per packing: its state point and the primary reading's s."""
     for _, row in primary_E[primary_E["primary"].astype(bool)].iterrows():
         log.info(
             "mu=%s Gamma=%s phi_i=%s N=%s seed=%s: phi=%.4f Z=%.3f s=%.4f +- %.4f (sys %.3f, "
