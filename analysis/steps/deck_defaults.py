@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from analysis.io import atomic_output
-from analysis.steps.packing import DECK, GAS_DECK
+from analysis.steps.packing import DECK, GAS_DECK, var_value
 
 _INDEX = re.compile(r"^(variable\s+(\w+)\s+index\s+)(\S+)", re.MULTILINE)
 
@@ -49,10 +49,13 @@ def schema_index_defaults() -> dict[str, dict[str, Any]]:
 
 
 def _same(text: str, value: Any) -> bool:
-    try:
-        return math.isclose(float(text), float(value), rel_tol=1e-12)
-    except (TypeError, ValueError):
-        return text == str(value)
+    """Whether the deck's index value ``text`` already is ``value``: both read as
+    ``analysis.steps.packing.var_value``, numbers equal to 1e-12 relative, else the same
+    text."""
+    a, b = var_value(text), var_value(value)
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-12)
+    return a == b
 
 
 def _spell(value: Any) -> str:

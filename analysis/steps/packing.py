@@ -408,7 +408,10 @@ def deck_index_defaults(deck: Path = DECK) -> dict[str, str]:
     return dict(pattern.findall(Path(deck).read_text()))
 
 
-def _var_value(value) -> float | str:
+def var_value(value) -> float | str:
+    """A deck variable's value as LAMMPS reads it: a float where it is a number (``1``,
+    ``1.0``, ``1e0`` and ``True`` are all 1.0), else its text. The one reading of a value by
+    ``effective_params`` and ``analysis.steps.deck_defaults``."""
     try:
         return float(value)
     except (TypeError, ValueError):
@@ -422,8 +425,8 @@ def effective_params(params: dict[str, Any], index: dict[str, str]) -> dict[str,
     the same deck on the same -var values."""
     deck = {**index, **params["deck"]}
     return {
-        "state_point": {k: _var_value(v) for k, v in params["state_point"].items()},
-        "deck": {k: _var_value(v) for k, v in deck.items()},
+        "state_point": {k: var_value(v) for k, v in params["state_point"].items()},
+        "deck": {k: var_value(v) for k, v in deck.items()},
     }
 
 

@@ -103,6 +103,15 @@ def test_render_index_defaults_sets_a_changed_default_and_names_missing_ones():
         render_index_defaults(deck, {**same, "dt_t0": 0.5}, "d.in")
 
 
+def test_a_deck_value_is_compared_as_packing_reads_it():
+    """render_index_defaults reads both sides as analysis.steps.packing.var_value does: a
+    flag True is the deck's 1, numbers agree to 1e-12, a number and a word differ."""
+    deck = "variable flag index 1\nvariable x index 2.0e-4\n"
+    assert render_index_defaults(deck, {"flag": True, "x": 2e-4 * (1 + 1e-14)}, "d.in") == deck
+    out = render_index_defaults(deck, {"flag": "on", "x": "2.0e-4"}, "d.in")
+    assert out == "variable flag index on\nvariable x index 2.0e-4\n"
+
+
 def test_every_schema_key_has_a_default_and_a_description():
     def walk(node, path):
         for key, sub in node.get("properties", {}).items():
