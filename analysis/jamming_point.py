@@ -48,8 +48,10 @@ The ladder as a whole (``rung_coordination``, ``fit_ladder``, ``ladder_record``)
   (``jamming_bracket``) between the lowest jammed unloading rung, or the top loading rung
   when the first dilation already unjammed, and ``phi_unjammed``.
 - The record (``ladder_record``): ``sp``, the fits, ``jamming_point_wall_s``, ``md_steps``
-  (MD steps from the first rung to the last), the settings and criteria; ``nan_record`` when
-  the ladder is not run. ``JAMMING_POINT_COLUMNS`` are the keys packings.csv takes from it.
+  (MD steps from the first rung to the last), the settings and criteria, and
+  ``bisection_complete`` (False when the ladder ended with a bisection still due);
+  ``nan_record`` when the ladder is not run. ``JAMMING_POINT_COLUMNS`` are the keys
+  packings.csv takes from it.
 """
 
 from __future__ import annotations
@@ -306,18 +308,28 @@ def ladder_record(
     wall_s: float,
     settings: Mapping[str, Any],
     criteria: Mapping[str, Any],
+    bisected: bool = True,
 ) -> dict:
     """The ``jamming_point.json`` record of one ladder (without ``versions``, the step's):
     ``sp``, ``fit_ladder``, ``jamming_point_wall_s`` (wall_s, seconds), ``md_steps`` (the
-    span of the ladder's ``step`` column), ``settings`` and ``criteria`` (copies)."""
+    span of the ladder's ``step`` column), ``settings`` and ``criteria`` (copies), and
+    ``bisection_complete`` (``bisected``: False when the ladder ended still asking for a
+    bisection, so that its last unjamming dilation is wider than bisect_dphi and
+    phi_unjammed a looser bound than the ladder aims at; ``method`` then says so)."""
     step = np.asarray(ladder["step"])
+    fit = fit_ladder(ladder, min_rungs)
+    if not bisected:
+        fit["method"] += (
+            "; bisection incomplete: the last unjamming dilation is wider than bisect_dphi"
+        )
     return {
         "sp": sp,
-        **fit_ladder(ladder, min_rungs),
+        **fit,
         "jamming_point_wall_s": wall_s,
         "md_steps": int(step.max() - step.min()),
         "settings": dict(settings),
         "criteria": dict(criteria),
+        "bisection_complete": bool(bisected),
     }
 
 

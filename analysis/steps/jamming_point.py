@@ -21,7 +21,8 @@ Outputs
   ``phi_J_free``, ``phi_exponent_free``, ``Z_J``..., ``Z_rattler4_J``...), the unjammed
   bound ``phi_unjammed`` (the rung that unjammed, NaN if none; an extrapolated phi_J below
   it has the gap added to ``phi_J_sys``), ``jamming_point_wall_s`` (LAMMPS ladder),
-  ``md_steps``, the settings and criteria, and ``versions``.
+  ``md_steps``, the settings and criteria, ``bisection_complete`` (False when the ladder
+  still asked for a bisection after ``MAX_BISECTIONS``, ``run_ladder``), and ``versions``.
 
 Z of a rung, the fits and the record are the core's (``analysis.jamming_point``); this
 step runs LAMMPS, reads the rungs and writes.
@@ -122,13 +123,16 @@ def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def run_ladder(work: Path, restart, deck_vars: dict, lammps: dict, *, sp: str, deck: Path) -> float:
+def run_ladder(
+    work: Path, restart, deck_vars: dict, lammps: dict, *, sp: str, deck: Path
+) -> tuple[float, bool]:
     """Run jamming_point.in on ``restart`` in a fresh ``work`` folder, and again for each
     bisection it asks for (``bisect.txt``: the -var values of a run resumed from the last
-    jammed rung, ``jammed.restart``); the wall time (s) of all runs. Raises
-    ``JammingPointFailed`` when LAMMPS fails or did not restore the contact history."""
-    from analysis.steps.packing import lammps_command, run_lammps
-
+    jammed rung, ``jammed.restart``), at most ``MAX_BISECTIONS`` times. Returns the wall
+    time (s) of all runs and whether the bisection is complete: False when the last run
+    still asked for one (its unjamming dilation is wider than bisect_dphi; the ladder is
+    kept as it is, with a warning). Raises ``JammingPointFailed`` when LAMMPS fails or did
+    not restore the contact history."""
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     shutil.copyfile(deck, work / "jamming_point.in")
@@ -137,29 +141,39 @@ def run_ladder(work: Path, restart, deck_vars: dict, lammps: dict, *, sp: str, d
     t0 = time.time()
     resume: dict[str, str] = {}
     for run in range(MAX_BISECTIONS + 1):
-        run_vars = {**deck_vars, **resume}
-        cmd = lammps_command(run_vars, {**lammps, "mpi_ranks": 1}, Path("jamming_point.in"), {})
-        log_file = work / f"log.{run}.lammps"
-        rc = run_lammps([*cmd, "-log", log_file.name, "-screen", "none"], env, work)
-        text = log_file.read_text(errors="replace") if log_file.is_file() else ""
-        if rc != 0:
-            raise JammingPointFailed(
-                f"{sp}: jamming_point.in exited with status {rc} (log: {log_file})"
-            )
-        if "Unused restart file" in text:
-            # the contact history of the restart was not attached to the pair style
-            raise JammingPointFailed(
-                f"{sp}: LAMMPS did not restore the tangential contact history of "
-                f"{run_vars['restart_file']} (fix NEIGH_HISTORY id mismatch, see {log_file})"
-            )
+        _run_deck(work, run, {**deck_vars, **resume}, lammps, env, sp)
         bisect = work / "bisect.txt"
         if not bisect.is_file():
-            break
+            return time.time() - t0, True
         words = bisect.read_text().split()
         bisect.unlink()
         resume = dict(zip(words[::2], words[1::2], strict=True))
         resume["restart_file"] = "jammed.restart"
-    return time.time() - t0
+    log.warning("%s: the ladder still asked for a bisection after MAX_BISECTIONS = %d: "
+                "stopped there, bisection incomplete", sp, MAX_BISECTIONS)  # fmt: skip
+    return time.time() - t0, False
+
+
+def _run_deck(work: Path, run: int, run_vars: dict, lammps: dict, env: dict, sp: str) -> None:
+    """Run ``run`` of jamming_point.in in ``work`` (one MPI rank, log ``log.<run>.lammps``).
+    Raises ``JammingPointFailed`` when LAMMPS fails or did not restore the contact history
+    of ``run_vars["restart_file"]``."""
+    from analysis.steps.packing import lammps_command, run_lammps
+
+    cmd = lammps_command(run_vars, {**lammps, "mpi_ranks": 1}, Path("jamming_point.in"), {})
+    log_file = work / f"log.{run}.lammps"
+    rc = run_lammps([*cmd, "-log", log_file.name, "-screen", "none"], env, work)
+    text = log_file.read_text(errors="replace") if log_file.is_file() else ""
+    if rc != 0:
+        raise JammingPointFailed(
+            f"{sp}: jamming_point.in exited with status {rc} (log: {log_file})"
+        )
+    if "Unused restart file" in text:
+        # the contact history of the restart was not attached to the pair style
+        raise JammingPointFailed(
+            f"{sp}: LAMMPS did not restore the tangential contact history of "
+            f"{run_vars['restart_file']} (fix NEIGH_HISTORY id mismatch, see {log_file})"
+        )
 
 
 def deck_sha256(deck: Path = DECK) -> str:
@@ -213,12 +227,13 @@ def jamming_point(
         return rec
     pk = read_json(summary)
     work = Path(work_dir).resolve()
-    wall = run_ladder(work, restart, ladder_variables(pk, settings), lammps, sp=sp, deck=deck)
+    wall, bisected = run_ladder(work, restart, ladder_variables(pk, settings), lammps, sp=sp,
+                                deck=deck)  # fmt: skip
     table = read_ladder(
         work, int(pk["N"]), criteria["force_tol"], criteria["min_contacts"], settings["p_floor"]
     )
     rec = ladder_record(sp, table, min_rungs=settings["min_rungs"], wall_s=wall,
-                        settings=settings, criteria=criteria)  # fmt: skip
+                        settings=settings, criteria=criteria, bisected=bisected)  # fmt: skip
     rec["deck_sha256"] = deck_sha256(deck)
     rec["versions"] = versions()
     atomic_write_csv(table, ladder, {"step": "jamming_point", "sp": sp, "restart": str(restart)})
