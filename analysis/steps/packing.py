@@ -409,9 +409,9 @@ def deck_index_defaults(deck: Path = DECK) -> dict[str, str]:
 
 
 def var_value(value) -> float | str:
-    """A deck variable's value as LAMMPS reads it: a float where it is a number (``1``,
-    ``1.0``, ``1e0`` and ``True`` are all 1.0), else its text. The one reading of a value by
-    ``effective_params`` and ``analysis.steps.deck_defaults``."""
+    """A deck variable's value as the workflow compares it: a float where it is a number
+    (``1``, ``1.0``, ``1e0`` and ``True`` are all 1.0), else its text. The one reading of a
+    value, by ``effective_params`` and ``analysis.steps.deck_defaults``."""
     try:
         return float(value)
     except (TypeError, ValueError):
