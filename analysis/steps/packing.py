@@ -347,6 +347,20 @@ def _failure_reason(lammps_log: Path, returncode: int) -> str:
     return f"{reason}: {detail}"
 
 
+#: What a packing that lost atoms asks of the user (LAMMPS loses a grain that moves more
+#: than the neighbour skin between two list builds, or leaves the box, in one step).
+LOST_ATOMS_HINT = (
+    ". Grains moved too far in one step at dt = {dt} t0: give this state point a smaller "
+    "timestep (config key protocol.timestep, or a protocol.timestep_by_Gamma entry with its "
+    "Gamma and mu_min)"
+)
+
+
+def _lost(reason: str) -> bool:
+    """Whether a failure reason (``_failure_reason``) says that LAMMPS lost atoms."""
+    return reason.startswith(EXIT_REASONS[6]) or "Lost atoms" in reason
+
+
 def lammps_version(lammps_log: Path) -> str:
     m = re.search(r"^LAMMPS \((.+)\)", lammps_log.read_text(errors="replace"), re.M)
     return m.group(1) if m else "unknown"
@@ -564,9 +578,10 @@ def _run_segments(work, sp_id, params, lammps, gas, ckpt, attempts):
         (work / "attempts.json").write_text(json.dumps(attempts, indent=2))
         first_log = first_log or lammps_log
         if returncode != 0:
+            reason = _failure_reason(lammps_log, returncode)
             raise PackingFailed(
-                f"state point {sp_id}: {_failure_reason(lammps_log, returncode)}"
-                f" (LAMMPS log: {lammps_log})"
+                f"state point {sp_id}: {reason} (LAMMPS log: {lammps_log})"
+                + (LOST_ATOMS_HINT.format(dt=params["deck"]["dt_t0"]) if _lost(reason) else "")
             )
         if (work / "staging" / "final_state.txt").is_file():
             return cmd, first_log

@@ -124,6 +124,25 @@ def test_failed_state_point_is_named_and_leaves_no_output(tmp_path):
     assert not out.exists()
 
 
+def test_lost_atoms_names_the_timestep_keys(tmp_path):
+    """LAMMPS' own "Lost atoms" error: the message names the state point, the timestep it
+    ran at and the config keys that change it."""
+    fake = tmp_path / "fake_lmp.py"
+    fake.write_text(
+        FAKE_LMP.replace("NOT JAMMED: step budget 1000 exhausted while compressing",
+                         "ERROR: Lost atoms: original 200 current 35").replace("exit(3)", "exit(1)")
+    )  # fmt: skip
+    cfg = tiny_config()
+    cfg["lammps"]["executable"] = f"{sys.executable} {fake}"
+    ((sp_id, sp),) = state_points(cfg).items()
+    params = packing_params(cfg, sp)
+    with pytest.raises(PackingFailed) as err:
+        packing(tmp_path / "out", tmp_path / "work", sp_id, params, cfg["lammps"])
+    msg = str(err.value)
+    assert sp_id in msg and "Lost atoms: original 200 current 35" in msg
+    assert f"dt = {params['deck']['dt_t0']} t0" in msg and "protocol.timestep_by_Gamma" in msg
+
+
 def test_step_budget_failure_with_real_lammps(tmp_path):
     cfg = tiny_config()
     cfg["jamming"]["max_steps"] = 1000  # far too few to jam from phi_i = 0.4
