@@ -94,7 +94,7 @@ def read_ladder(folder, n_particles: int, force_tol: float, min_contacts: int, p
 #: The keys of config ``jamming_point`` that jamming_point.in takes as they are (-var of
 #: the same name; their index defaults in the deck are generated, rule deck_defaults).
 LADDER_SETTINGS = ("relax_steps", "max_relax", "max_relax_load", "max_load_rungs", "p_top",
-                   "p_stop", "p_floor", "rungs_per_decade")  # fmt: skip
+                   "p_stop", "min_rungs", "p_floor", "rungs_per_decade")  # fmt: skip
 
 
 def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:

@@ -256,6 +256,26 @@ def test_an_unjamming_dilation_is_bisected_back_from_the_last_jammed_rung(plain,
     assert rec["phi_unjammed"] - 1e-9 <= rec["phi_J"] <= lowest + 1e-9
 
 
+def test_a_packing_made_below_p_stop_still_gets_its_limit(plain, tmp_path):
+    """p_stop far above the packing's pressure: every rung is below it, so a ladder that
+    ended at p_stop would stop after one unloading rung, too few for the fits and with no
+    unjammed bound (phi_J NaN). It goes on dilating until it has min_rungs settled
+    unloading rungs or unjams, and phi_J is defined, below the packing's phi."""
+    cfg, sp_id, s, out = plain
+    settings = {**copy.deepcopy(cfg["jamming_point"]), "p_stop": 1.0}
+    assert s["pstar"] < settings["p_stop"]
+    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
+    rec = jamming_point_step(
+        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
+        tmp_path / "ladder.csv", sp=sp_id, settings=settings, criteria=crit,
+        lammps=cfg["lammps"], work_dir=tmp_path / "work",
+    )  # fmt: skip
+    lad = pd.read_csv(tmp_path / "ladder.csv")
+    unload = lad[(lad["branch"] == "unload") & lad["jammed"] & lad["settled"]]
+    assert len(unload) >= settings["min_rungs"] or not lad["jammed"].all()
+    assert np.isfinite(rec["phi_J"]) and rec["phi_J"] <= s["phi_lammps"]
+
+
 def test_a_ladder_deck_edit_reruns_the_ladders_made_with_the_old_deck(tmp_path):
     """Rule jamming_point's deck input is a content stamp: written at the epoch when nothing
     is out of date (a fresh clone reruns nothing), dated now when a ladder was made with

@@ -270,7 +270,10 @@ properties:
         minimum: 3
         maximum: 20
         default: 3
-        description: Least number of settled unloading rungs for the Hertz fits (else NaN).
+        description: >
+          Least number of settled unloading rungs for the Hertz fits (else the bracket, or
+          NaN). The ladder ends at p_stop only once it has them: a packing made below
+          p_stop goes on dilating until it has them or unjams.
 
   packings_table:
     type: object
