@@ -24,7 +24,9 @@ core, is printed as its median); compare CPU times between runs.
 from __future__ import annotations
 
 import json
+import math
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -186,3 +188,73 @@ def render(results_dirs) -> str:
 def study_cost(results_dirs, output) -> None:
     """Write the cost tables of the campaigns in ``results_dirs`` to ``output``."""
     write_markdown(render(results_dirs), output)
+
+
+# --------------------------------------------------------------------------- estimate
+@dataclass(frozen=True)
+class UnitCosts:
+    """Measured core-seconds per job, from which ``estimate_campaign`` projects a config.
+
+    N : grains of the measurement. gas_s : one gas made at ``gas_dt`` (t0).
+    packing_s : {Gamma: core-s of one packing after its gas}, made at ``packing_dt[Gamma]``
+    (t0), averaged over the measured frictions. per_packing_s : {rule: core-s per packing}
+    of the rules that run once per packing after it (jamming_point, shannon, fluctuations,
+    characterise, homogeneity). source : where each number was measured.
+    """
+
+    N: int
+    gas_s: float
+    gas_dt: float
+    packing_s: dict
+    packing_dt: dict
+    per_packing_s: dict
+    source: str = ""
+
+
+#: How a rule's cost grows with N at fixed settings: LAMMPS (gas, packing, jamming_point)
+#: and the fluctuation stage grow linearly (measured: a packing at N = 5 x 10^4 costs 3-8
+#: times, median 5.5, the one at 10^4; BENCHMARKS.md); the Shannon census draws a fixed m
+#: clusters, O(log N) each, so it is taken as constant.
+N_EXPONENT = {"gas": 1.0, "packing": 1.0, "jamming_point": 1.0, "fluctuations": 1.0}
+
+
+def estimate_campaign(config: dict, units: UnitCosts) -> pd.DataFrame:
+    """Core-hours of every rule of ``config``'s sweep, projected from measured unit costs.
+
+    core_h(rule) = sum over its jobs of c(rule) (N / units.N)^a(rule) (dt_unit / dt)^b, with
+    a from ``N_EXPONENT`` (0 where absent), b = 1 for the LAMMPS rules gas and packing (the
+    MD steps of a protocol go as 1 / dt) and 0 otherwise. Gases are counted once per
+    ``analysis.campaign.gas_id``; packings by Gamma, with dt from
+    ``analysis.campaign.timestep``. A Gamma with no measured cost is an error (no
+    extrapolation in the rate). Returns rows (rule, jobs, core_h), then a row ``total``.
+    """
+    from analysis.campaign import gas_id, state_points, timestep
+
+    def scale(rule):
+        return lambda n: (n / units.N) ** N_EXPONENT.get(rule, 0.0)
+
+    points = state_points(config)
+    proto = config["protocol"]
+    gases = {gas_id(config, sp): sp["N"] for sp in points.values()}
+    rows = {"gas": [units.gas_s * scale("gas")(n) * units.gas_dt / proto["gas_timestep"]
+                    for n in gases.values()]}  # fmt: skip
+    rows["packing"] = []
+    for sp in points.values():
+        known = [g for g in units.packing_s if math.isclose(g, sp["Gamma"], rel_tol=1e-9)]
+        if not known:
+            raise ValueError(
+                f"no measured packing cost at Gamma = {sp['Gamma']:g} (measured: "
+                f"{sorted(units.packing_s)}); {units.source}"
+            )
+        g = known[0]
+        dt = timestep(proto, sp["Gamma"], sp["mu"])
+        rows["packing"].append(
+            units.packing_s[g] * scale("packing")(sp["N"]) * units.packing_dt[g] / dt
+        )
+    for rule, c in units.per_packing_s.items():
+        rows[rule] = [c * scale(rule)(sp["N"]) for sp in points.values()]
+    out = pd.DataFrame(
+        [{"rule": r, "jobs": len(v), "core_h": sum(v) / 3600} for r, v in rows.items()]
+    )
+    total = {"rule": "total", "jobs": int(out.jobs.sum()), "core_h": out.core_h.sum()}
+    return pd.concat([out, pd.DataFrame([total])], ignore_index=True)
