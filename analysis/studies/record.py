@@ -78,8 +78,9 @@ def copy_figures(figures: dict, docs_dir) -> list[Path]:
     return out
 
 
-def manifest(name, record_dir, configfiles, commit, figures=(), previous=()) -> dict:
-    """The manifest of the campaign folder ``record_dir`` (its ``tables/`` as they are)."""
+def manifest(name, record_dir, configfiles, commit, figures=(), previous=(), pages=()) -> dict:
+    """The manifest of the campaign folder ``record_dir`` (its ``tables/`` as they are);
+    ``pages`` and ``figures`` are the docs files its publication writes."""
     tables = Path(record_dir) / "tables"
     packings = pd.read_csv(tables / "packings.csv")
     return {
@@ -89,6 +90,7 @@ def manifest(name, record_dir, configfiles, commit, figures=(), previous=()) -> 
         "packings": int(len(packings)),
         "N": sorted(int(n) for n in packings["N"].unique()),
         "tables": {p.name: sha256_file(p) for p in sorted(tables.iterdir()) if not is_sidecar(p)},
+        "pages": [str(f) for f in pages],
         "figures": [str(f) for f in figures],
         "previous_versions": list(previous),
     }
@@ -101,13 +103,15 @@ def write_manifest(record: dict, path) -> None:
 
 
 def campaign_record(tables, record_dir, docs_dir, figures: dict, configfiles, previous=(),
-                    name=None, published_docs=None, commit=None) -> None:  # fmt: skip
+                    name=None, published_docs=None, commit=None, pages=()) -> None:  # fmt: skip
     """Record the finished campaign of ``tables`` in ``record_dir`` (tables and
     manifest.yaml) and its ``figures`` ({name: png}) in ``docs_dir``.
 
     name: the campaign's name (default: the folder's); published_docs: the docs folder the
     manifest names for the figures (default ``docs_dir``); commit: the code's commit (default:
-    ``git_commit()`` of the working directory).
+    ``git_commit()`` of the working directory); pages: the names of the study pages that rule
+    studies publishes beside the figures (listed in the manifest, so that the next
+    publication removes those it no longer makes).
     """
     record_dir = Path(record_dir)
     copy_tables(tables, record_dir / "tables")
@@ -115,15 +119,33 @@ def campaign_record(tables, record_dir, docs_dir, figures: dict, configfiles, pr
     if published_docs:
         figs = [Path(published_docs) / f.name for f in figs]
     commit = commit or git_commit()
-    record = manifest(name or record_dir.name, record_dir, configfiles, commit, figs, previous)
+    pages = [Path(published_docs or docs_dir) / p for p in pages]
+    record = manifest(name or record_dir.name, record_dir, configfiles, commit, figs, previous,
+                      pages)  # fmt: skip
     write_manifest(record, record_dir / "manifest.yaml")
+
+
+def published_docs(record_dir) -> set[str]:
+    """Names of the docs files (pages and figures) that the manifest in ``record_dir``
+    lists: what the campaign's last publication wrote (empty when there is none)."""
+    path = Path(record_dir) / "manifest.yaml"
+    if not path.is_file():
+        return set()
+    m = yaml.safe_load(path.read_text()) or {}
+    return {Path(f).name for f in [*(m.get("pages") or []), *(m.get("figures") or [])]}
 
 
 def publish(files, record, docs_dir="", record_dir="") -> list[Path]:
     """Copy ``files`` (pages and figures) into ``docs_dir`` and the campaign folder
     ``record`` (manifest.yaml, tables/) into ``record_dir``, keeping only the current
-    tables there; an empty folder name publishes nothing there. The files written."""
+    version in both: the tables it no longer has, and the docs files that the previous
+    manifest of ``record_dir`` lists and this publication does not make, are removed
+    (hand-written pages are never listed, so never touched). An empty folder name
+    publishes nothing there. The files written."""
     out = []
+    if docs_dir and record_dir:
+        for stale in published_docs(record_dir) - {Path(f).name for f in files}:
+            (Path(docs_dir) / stale).unlink(missing_ok=True)
     if docs_dir:
         for f in map(Path, files):
             target = Path(docs_dir) / f.name

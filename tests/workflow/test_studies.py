@@ -114,6 +114,29 @@ def test_record_copies_tables_compressed_and_writes_the_manifest(tmp_path):
     assert record.publish([tmp_path / "docs" / "fig1.png"], rec) == []  # nowhere to publish
 
 
+def test_publish_removes_the_pages_the_previous_version_made_and_no_longer_makes(tmp_path):
+    src = tmp_path / "results" / "tables"
+    src.mkdir(parents=True)
+    shutil.copy(tables("paper_scale") / "packings.csv", src / "packings.csv")
+    made, repo = tmp_path / "made", tmp_path / "repo"
+    made.mkdir()
+    (repo / "docs").mkdir(parents=True)
+    (repo / "docs" / "README.md").write_text("hand-written\n")
+    for version, pages in ((1, ["physics.md", "seeds.md"]), (2, ["physics.md", "cost.md"])):
+        for page in pages:
+            (made / page).write_text(f"version {version}: {page}\n")
+        rec = tmp_path / f"record{version}"
+        record.campaign_record(src, rec, made, {}, ["config.yaml"], pages=pages,
+                               published_docs="docs/paper_scale", commit="abc")  # fmt: skip
+        manifest = yaml.safe_load((rec / "manifest.yaml").read_text())
+        assert manifest["pages"] == [f"docs/paper_scale/{p}" for p in pages]
+        record.publish([made / p for p in pages], rec, repo / "docs", repo / "campaign")
+    docs = sorted(p.name for p in (repo / "docs").iterdir())
+    assert docs == ["README.md", "cost.md", "physics.md"]  # seeds.md (version 1 only) gone
+    assert (repo / "docs" / "physics.md").read_text() == "version 2: physics.md\n"
+    assert record.published_docs(repo / "campaign") == {"physics.md", "cost.md"}
+
+
 # ------------------------------------------------------------------ pages from tables
 PAGE_RENDERS = {
     "physics": lambda: physics.render(tables("paper_scale"), "paper_scale"),

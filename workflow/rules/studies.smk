@@ -112,6 +112,7 @@ rule campaign_record:
         name=CAMPAIGN,
         docs_dir=STUDIES["docs_dir"],
         commit=lambda w: git_commit(workflow.basedir),
+        pages=[Path(p).name for p in STUDY_PAGES[:-1]],
     script:
         "../scripts/campaign_record.py"
 

@@ -11,5 +11,5 @@ with redirect_log(sm.log[0]):
     campaign_record(
         Path(sm.input.tables).parent, Path(sm.output.manifest).parent,
         Path(sm.output.figures[0]).parent, figures, sm.params.configfiles, sm.params.previous,
-        sm.params.name, sm.params.docs_dir, sm.params.commit,
+        sm.params.name, sm.params.docs_dir, sm.params.commit, sm.params.pages,
     )  # fmt: skip
