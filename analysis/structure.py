@@ -40,10 +40,29 @@ are dimensionless. Positions need not be wrapped (S is periodic in the box; freu
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import freud
 import numpy as np
 
-__all__ = ["box_wave_vectors", "structure_factor_small_k", "s_kmin", "q6_global"]
+__all__ = [
+    "K_MAX_UNITS",
+    "Q6_NEIGHBOURS",
+    "box_wave_vectors",
+    "structure_factor_small_k",
+    "s_kmin",
+    "q6_global",
+    "configuration_structure",
+    "gas_structure",
+]
+
+#: Wave vectors of the homogeneity diagnostics: 0 < |k| <= K_MAX_UNITS 2 pi / L (61 of
+#: them for a cubic box).
+K_MAX_UNITS = 3.0
+#: Neighbours of the global Q6 of the homogeneity diagnostics: the 12 nearest (one
+#: close-packed shell).
+Q6_NEIGHBOURS = 12
 
 
 def box_wave_vectors(box_length, k_max_units: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
@@ -146,3 +165,48 @@ def q6_global(positions, box_length, r_max: float | None = None, num_neighbors: 
     # double precision) is reproducible bit for bit and equals freud's to ~1e-8.
     q6m = np.asarray(st.particle_harmonics, dtype=np.complex128)
     return float(np.sqrt(4.0 * np.pi / 13.0 * np.sum(np.abs(q6m.mean(axis=0)) ** 2)))
+
+
+def configuration_structure(positions, box_length) -> dict[str, float]:
+    """S_kmin, its standard error, n_k and Q6 of one configuration.
+
+    positions: (N, 3), box_length: (3,), same length unit (periodic orthorhombic box).
+    Returns ``{"S_kmin", "S_kmin_err", "n_k", "Q6"}``: S_kmin = mean of the n_k values
+    S(k) of ``structure_factor_small_k`` at k_max_units = ``K_MAX_UNITS``, S_kmin_err =
+    sd(S, ddof=1) / sqrt(n_k) (standard error of that mean over the vectors), and Q6 =
+    ``q6_global`` over the ``Q6_NEIGHBOURS`` nearest neighbours. All dimensionless.
+    """
+    _, S = structure_factor_small_k(positions, box_length, K_MAX_UNITS)
+    return {
+        "S_kmin": float(S.mean()),
+        "S_kmin_err": float(S.std(ddof=1) / math.sqrt(len(S))),
+        "n_k": len(S),
+        "Q6": q6_global(positions, box_length, num_neighbors=Q6_NEIGHBOURS),
+    }
+
+
+def gas_structure(snapshots) -> dict[str, Any]:
+    """Mean and standard deviation of S_kmin and Q6 over the snapshots of a gas.
+
+    snapshots: iterable of ``(step, positions, box_length)``, step an int (MD timestep),
+    positions (N, 3) and box_length (3,) as in ``configuration_structure``. Per snapshot
+    S_kmin = ``s_kmin`` at ``K_MAX_UNITS`` and Q6 = ``q6_global`` over ``Q6_NEIGHBOURS``.
+    Returns ``{"snapshots": n, "per_snapshot": [{"step", "S_kmin", "Q6"}, ...] (by step),
+    "S_kmin", "S_kmin_sd", "Q6", "Q6_sd"}``: the means over the snapshots and their sd
+    (ddof = 1); the sd is NaN for a single snapshot (the gas at rest has one
+    configuration), everything NaN and n = 0 for none. All dimensionless.
+    """
+    rows = [
+        {
+            "step": int(step),
+            "S_kmin": s_kmin(pos, box, K_MAX_UNITS),
+            "Q6": q6_global(pos, box, num_neighbors=Q6_NEIGHBOURS),
+        }
+        for step, pos, box in sorted(snapshots, key=lambda snap: int(snap[0]))
+    ]
+    out: dict[str, Any] = {"snapshots": len(rows), "per_snapshot": rows}
+    for key in ("S_kmin", "Q6"):
+        values = np.array([r[key] for r in rows])
+        out[key] = float(values.mean()) if len(values) else math.nan
+        out[f"{key}_sd"] = float(values.std(ddof=1)) if len(values) > 1 else math.nan
+    return out

@@ -30,14 +30,9 @@ from typing import Any
 import numpy as np
 
 from analysis.io import atomic_write_json, read_json, read_lammps_dump, versions
-from analysis.structure import q6_global, s_kmin, structure_factor_small_k
+from analysis.structure import K_MAX_UNITS, Q6_NEIGHBOURS, configuration_structure, gas_structure
 
 log = logging.getLogger("analysis.steps.homogeneity")
-
-#: Wave vectors kept: 0 < |k| <= K_MAX_UNITS 2 pi / L (about 60 of them).
-K_MAX_UNITS = 3.0
-#: Neighbours of the global Q6: the 12 nearest (one close-packed shell).
-Q6_NEIGHBOURS = 12
 
 #: Global Q6 above which a configuration is flagged as (partly) crystalline in the log
 #: (the target: the fluid above freezing keeps Q6 < 0.05). For N of a few hundred the
@@ -61,47 +56,16 @@ HOMOGENEITY_COLUMNS = [
 
 
 def _positions(dump) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (N, 3) and box lengths (3,) of the last frame of a LAMMPS atom dump."""
     header, atoms = read_lammps_dump(dump)
     return atoms[["x", "y", "z"]].to_numpy(), np.asarray(header["box_length"])
 
 
-def configuration_structure(dump) -> dict[str, float]:
-    """S_kmin (with its standard error over the vectors), n_k and Q6 of one dump file."""
-    pos, box = _positions(dump)
-    _, S = structure_factor_small_k(pos, box, K_MAX_UNITS)
-    return {
-        "S_kmin": float(S.mean()),
-        "S_kmin_err": float(S.std(ddof=1) / math.sqrt(len(S))),
-        "n_k": len(S),
-        "Q6": q6_global(pos, box, num_neighbors=Q6_NEIGHBOURS),
-    }
-
-
-def gas_structure(dumps) -> dict[str, Any]:
-    """Mean and standard deviation of S_kmin and Q6 over the gas snapshots ``dumps``.
-
-    Called by the ``packing`` step on the ``gas.*.dump`` files of its work folder. Returns
-    ``{"S_kmin", "S_kmin_sd", "Q6", "Q6_sd", "snapshots", "per_snapshot": [...]}``; the sd
-    is NaN for a single snapshot (the gas at rest has one configuration); all NaN and
-    ``snapshots = 0`` when there are none.
-    """
-    dumps = sorted(dumps, key=lambda p: int(Path(p).name.split(".")[1]))
-    rows = []
-    for path in dumps:
-        pos, box = _positions(path)
-        rows.append(
-            {
-                "step": int(Path(path).name.split(".")[1]),
-                "S_kmin": s_kmin(pos, box, K_MAX_UNITS),
-                "Q6": q6_global(pos, box, num_neighbors=Q6_NEIGHBOURS),
-            }
-        )
-    out: dict[str, Any] = {"snapshots": len(rows), "per_snapshot": rows}
-    for key in ("S_kmin", "Q6"):
-        values = np.array([r[key] for r in rows])
-        out[key] = float(values.mean()) if len(values) else math.nan
-        out[f"{key}_sd"] = float(values.std(ddof=1)) if len(values) > 1 else math.nan
-    return out
+def gas_dumps_structure(dumps) -> dict[str, Any]:
+    """``analysis.structure.gas_structure`` of the gas snapshots ``dumps`` (files
+    ``gas.<step>.dump``). Called by the ``packing`` and ``gas`` steps on the dumps of their
+    work folder."""
+    return gas_structure((int(Path(p).name.split(".")[1]), *_positions(p)) for p in dumps)
 
 
 def homogeneity(dump, contacts, summary, density, record) -> None:
@@ -112,7 +76,7 @@ def homogeneity(dump, contacts, summary, density, record) -> None:
     summary's ``"gas"``) and the fluctuation record ``density`` for the plateau ratio.
     """
     state = read_json(summary)
-    rec: dict[str, Any] = {"sp": state["id"], **configuration_structure(dump)}
+    rec: dict[str, Any] = {"sp": state["id"], **configuration_structure(*_positions(dump))}
     fluct = read_json(density)
     for key in ("plateau", "plateau_err"):
         rec[key] = float(fluct[key]) if key in fluct else math.nan
@@ -136,7 +100,7 @@ def _gas_columns(state: dict) -> dict[str, Any]:
     """The ``gas*`` columns of the record from the packing record ``state``: ``gas`` (the
     protocol's gas, deck param ``gas``; "rest" when the deck params name none, "external"
     for an imported packing, which has no params) and the gas's statistics of the
-    summary's ``"gas"`` (``gas_structure``; NaN, and 0 snapshots, when it has none)."""
+    summary's ``"gas"`` (``gas_dumps_structure``; NaN, and 0 snapshots, when it has none)."""
     gas = state.get("gas") or {}  # packings made before the gas was recorded have none
     deck = state.get("params", {}).get("deck", {})
     return {

@@ -63,7 +63,7 @@ from analysis.io import (
     write_stamp,
     write_table,
 )
-from analysis.steps.homogeneity import HOMOGENEITY_COLUMNS, gas_structure
+from analysis.steps.homogeneity import HOMOGENEITY_COLUMNS, gas_dumps_structure
 
 log = logging.getLogger("analysis.steps.packing")
 
@@ -719,7 +719,7 @@ def _install_packing(work, out_dir, sp_id, summary) -> None:
 
 def _gas_summary(record: dict) -> dict:
     """The summary.json ``"gas"`` of a packing compressed from a shared gas: the gas's
-    structure (S_kmin, Q6 over its snapshots, as ``gas_structure``), its id and checksum."""
+    structure (S_kmin, Q6 over its snapshots, as ``gas_dumps_structure``), its id and checksum."""
     return {
         **record["structure"],
         "id": record["id"],
@@ -733,7 +733,7 @@ def _own_gas_summary(work: Path, deck: Path) -> dict:
     snapshots in its work folder and the sha256 of the gas deck it ran."""
     gas_deck = Path(deck).with_name(GAS_DECK.name)
     return {
-        **gas_structure(work.glob("gas.*.dump")),
+        **gas_dumps_structure(work.glob("gas.*.dump")),
         "deck_sha256": deck_sha256(gas_deck, deck_files(gas_deck, GAS_INCLUDES)),
     }
 
@@ -771,7 +771,7 @@ def gas_stamp(results_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -
 def gas(out_dir, work_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -> dict:
     """Step ``gas``: make one initial gas with lammps_inputs/gas.in; write ``gas.restart``
     (LAMMPS restart file, read by every packing compressed from it) and ``gas.json`` (its
-    params, stamp, structure: S_kmin and Q6 of the gas snapshots, ``gas_structure``;
+    params, stamp, structure: S_kmin and Q6 of the gas snapshots, ``gas_dumps_structure``;
     checksum, LAMMPS version and command, wall time) into ``out_dir``.
 
     One LAMMPS run in ``work_dir`` (no checkpoints: a gas costs minutes; an interrupted gas
@@ -785,7 +785,7 @@ def gas(out_dir, work_dir, gas_id: str, params, lammps, deck: Path = GAS_DECK) -
             "id": gas_id,
             "params": params,
             "stamp": json.loads(gas_stamp_text(params, lammps, deck)),
-            "structure": gas_structure(work.glob("gas.*.dump")),
+            "structure": gas_dumps_structure(work.glob("gas.*.dump")),
             "checksums": {"gas.restart": sha256_file(restart)},
             "wall_time_s": wall,
             "lammps": {

@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from analysis.structure import box_wave_vectors, q6_global, s_kmin, structure_factor_small_k
+from analysis.structure import (
+    box_wave_vectors,
+    configuration_structure,
+    gas_structure,
+    q6_global,
+    s_kmin,
+    structure_factor_small_k,
+)
 
 
 def _lattice(cells, basis, a=1.0):
@@ -104,3 +111,49 @@ def test_q6_is_reproducible_and_equals_freuds_global_order():
     st = freud.order.Steinhardt(l=6, average=False, wl=False, weighted=False)
     st.compute((box, box.wrap(r - L / 2)), neighbors={"num_neighbors": 12, "exclude_ii": True})
     assert values.pop() == pytest.approx(float(st.order), rel=1e-5)
+
+
+def test_configuration_structure_of_fcc():
+    # 5^3 FCC cells of edge a in a box of 5 a: the reciprocal lattice (n = 5 (h, k, l), h, k,
+    # l all even or all odd) has no point with |n| <= 3, so S = 0 at all 61 box vectors;
+    # every grain has 12 nearest neighbours in aligned shells, Q6 = 0.5745.
+    a = 1.0e-4
+    rec = configuration_structure(_lattice((5, 5, 5), FCC_BASIS, a=a), [5 * a] * 3)
+    assert rec["n_k"] == 61
+    assert rec["S_kmin"] < 1e-20 and rec["S_kmin_err"] < 1e-20
+    assert rec["Q6"] == pytest.approx(0.5745, abs=1e-3)
+
+
+def test_configuration_structure_error_is_the_standard_error_over_the_vectors():
+    rng = np.random.default_rng(8)
+    pts, L = rng.uniform(0, 12.0, (1500, 3)), np.full(3, 12.0)
+    rec = configuration_structure(pts, L)
+    _, S = structure_factor_small_k(pts, L)
+    assert rec["S_kmin"] == pytest.approx(S.mean(), rel=1e-12)
+    assert rec["S_kmin_err"] == pytest.approx(S.std(ddof=1) / np.sqrt(61), rel=1e-12)
+    assert 0 < rec["Q6"] < 0.05
+
+
+def test_gas_structure_over_snapshots():
+    # A lattice (S = 0, Q6 = 0.5745) and random points (S ~ 1, Q6 ~ 0.02), given out of
+    # step order: the rows come back by step, the means and sds are over the snapshots.
+    fcc, L = _lattice((5, 5, 5), FCC_BASIS), np.full(3, 5.0)
+    rand = np.random.default_rng(4).uniform(0, 5.0, (500, 3))
+    out = gas_structure([(2000, rand, L), (100, fcc, L)])
+    assert out["snapshots"] == 2
+    assert [r["step"] for r in out["per_snapshot"]] == [100, 2000]
+    first, second = out["per_snapshot"]
+    assert first["S_kmin"] < 1e-20 and first["Q6"] == pytest.approx(0.5745, abs=1e-3)
+    assert second["S_kmin"] == pytest.approx(s_kmin(rand, L), rel=1e-12)
+    assert out["S_kmin"] == pytest.approx((first["S_kmin"] + second["S_kmin"]) / 2)
+    assert out["Q6_sd"] == pytest.approx(abs(first["Q6"] - second["Q6"]) / np.sqrt(2))
+
+
+def test_gas_structure_of_one_and_of_no_snapshot():
+    fcc, L = _lattice((5, 5, 5), FCC_BASIS), np.full(3, 5.0)
+    one = gas_structure([(7, fcc, L)])
+    assert one["snapshots"] == 1 and one["Q6"] == pytest.approx(0.5745, abs=1e-3)
+    assert np.isnan(one["S_kmin_sd"]) and np.isnan(one["Q6_sd"])
+    none = gas_structure([])
+    assert none["snapshots"] == 0 and none["per_snapshot"] == []
+    assert all(np.isnan(none[k]) for k in ("S_kmin", "S_kmin_sd", "Q6", "Q6_sd"))
