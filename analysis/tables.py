@@ -188,6 +188,23 @@ def _cols(*specs) -> tuple[Column, ...]:
 
 SP_ID = ("sp", "", "state-point id, e.g. mu0.1_Gamma0.001_phii0.4_N400_seed1")
 
+#: The columns of packings.csv that rule homogeneity's ``homogeneity.json`` records add
+#: (``analysis.steps.homogeneity``), in their order; optional: older records lack them.
+HOMOGENEITY = _cols(
+    Column("S_kmin", "", "S(k) at the box's smallest wave vectors (rule homogeneity)", True),
+    Column("S_kmin_err", "", "error of S_kmin", True),
+    Column("Q6", "", "global bond-orientational order Q6 (crystallinity)", True),
+    Column("plateau", "", "var(W_n)/n at N/10 over that at N/100", True),
+    Column("plateau_err", "", "jackknife error of plateau", True),
+    Column("gas", "", "how the initial gas was made", True),
+    Column("gas_S_kmin", "", "S_kmin of the gas snapshots (mean)", True),
+    Column("gas_S_kmin_sd", "", "scatter of gas_S_kmin", True),
+    Column("gas_Q6", "", "Q6 of the gas snapshots (mean)", True),
+    Column("gas_Q6_sd", "", "scatter of gas_Q6", True),
+    Column("gas_snapshots", "", "gas snapshots measured", True),
+)
+HOMOGENEITY_COLUMNS = [c.name for c in HOMOGENEITY]
+
 PACKINGS = Table(
     "packings",
     "packings_table",
@@ -213,17 +230,7 @@ PACKINGS = Table(
         ("id", "", "state-point id"),
         ("attempts", "", "LAMMPS runs it took"),
         ("resumed", "", "whether the packing resumed from a checkpoint"),
-        Column("S_kmin", "", "S(k) at the box's smallest wave vectors (rule homogeneity)", True),
-        Column("S_kmin_err", "", "error of S_kmin", True),
-        Column("Q6", "", "global bond-orientational order Q6 (crystallinity)", True),
-        Column("plateau", "", "var(W_n)/n at N/10 over that at N/100", True),
-        Column("plateau_err", "", "jackknife error of plateau", True),
-        Column("gas", "", "how the initial gas was made", True),
-        Column("gas_S_kmin", "", "S_kmin of the gas snapshots (mean)", True),
-        Column("gas_S_kmin_sd", "", "scatter of gas_S_kmin", True),
-        Column("gas_Q6", "", "Q6 of the gas snapshots (mean)", True),
-        Column("gas_Q6_sd", "", "scatter of gas_Q6", True),
-        Column("gas_snapshots", "", "gas snapshots measured", True),
+        HOMOGENEITY,
         ("phi_J", "", "jamming point phi_J as p -> 0 (rule jamming_point; NaN without one)"),
         ("phi_J_err", "", "statistical error of phi_J"),
         ("phi_J_sys", "", "systematic error of phi_J"),

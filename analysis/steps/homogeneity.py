@@ -39,21 +39,6 @@ log = logging.getLogger("analysis.steps.homogeneity")
 #: amorphous floor itself is ~0.05-0.1 (Q6 ~ N^-1/2), so this is a warning, not a failure.
 Q6_AMORPHOUS_MAX = 0.05
 
-#: Columns that ``homogeneity.json`` adds to packings.csv.
-HOMOGENEITY_COLUMNS = [
-    "S_kmin",
-    "S_kmin_err",
-    "Q6",
-    "plateau",
-    "plateau_err",
-    "gas",
-    "gas_S_kmin",
-    "gas_S_kmin_sd",
-    "gas_Q6",
-    "gas_Q6_sd",
-    "gas_snapshots",
-]
-
 
 def _positions(dump) -> tuple[np.ndarray, np.ndarray]:
     """Centres (N, 3) and box lengths (3,) of the last frame of a LAMMPS atom dump."""

@@ -63,7 +63,8 @@ from analysis.io import (
     write_stamp,
     write_table,
 )
-from analysis.steps.homogeneity import HOMOGENEITY_COLUMNS, gas_dumps_structure
+from analysis.steps.homogeneity import gas_dumps_structure
+from analysis.tables import HOMOGENEITY_COLUMNS
 
 log = logging.getLogger("analysis.steps.packing")
 
