@@ -18,13 +18,9 @@ from __future__ import annotations
 
 import logging
 import math
-import platform
 import re
 from pathlib import Path
 
-import numpy as np
-
-import analysis
 from analysis.external import (
     FORMATS,
     ExternalPackingError,
@@ -33,7 +29,7 @@ from analysis.external import (
     write_contacts_dump,
     write_packing_dump,
 )
-from analysis.io import atomic_output, atomic_write_json, sha256_file
+from analysis.io import atomic_output, atomic_write_json, sha256_file, versions
 from analysis.packing import Packing, geometric_contacts, volume_fraction
 
 log = logging.getLogger(__name__)
@@ -131,10 +127,6 @@ def _summary(source: Path, entry: dict, packing: Packing) -> dict:
         "gap_tol": gap_tol,
         "overlap_tol": overlap_tol,
         "contacts": f"geometric, surface gap <= {gap_tol:g} d; fn = ft = 0 (no forces)",
-        "versions": {
-            "analysis": analysis.__version__,
-            "python": platform.python_version(),
-            "numpy": np.__version__,
-        },
+        "versions": versions(),
     }
     return record

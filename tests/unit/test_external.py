@@ -9,7 +9,7 @@ import pytest
 
 from analysis.campaign import validate_config
 from analysis.external import ExternalPackingError, read_external, write_packing_dump
-from analysis.io import read_packing, read_summary
+from analysis.io import read_packing, read_summary, versions
 from analysis.packing import Packing
 from analysis.steps.characterise import characterise, characterise_criteria
 from analysis.steps.import_packing import (
@@ -204,6 +204,7 @@ def test_import_step_writes_packing_folder(tmp_path):
     assert s["Z"] == pytest.approx(6.0)
     prov = json.loads((out / "summary.json").read_text())["provenance"]
     assert prov["format"] == "csv" and len(prov["sha256"]) == 64
+    assert prov["versions"] == versions()  # the one home of the provenance versions
 
 
 def test_state_points_from_config():
