@@ -41,6 +41,7 @@ from analysis.campaign import (
     validate_config,
 )
 from analysis.steps.packing import PackingFailed, gas, packing
+from tests.packing_writers import write_csv, write_data, write_xyz
 from tests.processes import default_sigint
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -707,8 +708,6 @@ BAD_PACKING_FILES = [
 
 def good_files(tmp_path):
     """The committed tiny jammed packing (N = 250) written in every format."""
-    from test_external import write_csv, write_data, write_xyz
-
     from analysis.external import write_packing_dump
     from analysis.io import read_packing
 
