@@ -48,10 +48,11 @@ The ladder as a whole (``rung_coordination``, ``fit_ladder``, ``ladder_record``)
   (``jamming_bracket``) between the lowest jammed unloading rung, or the top loading rung
   when the first dilation already unjammed, and ``phi_unjammed``.
 - The record (``ladder_record``): ``sp``, the fits, ``jamming_point_wall_s``, ``md_steps``
-  (MD steps from the first rung to the last), the settings and criteria, and
-  ``bisection_complete`` (False when the ladder ended with a bisection still due);
-  ``nan_record`` when the ladder is not run. ``JAMMING_POINT_COLUMNS`` are the keys
-  packings.csv takes from it.
+  (MD steps from the first rung to the last), the settings and criteria, ``ladder_stop``
+  (why the ladder ended, one of ``LADDER_STOPS``) and ``bisection_complete`` (False when
+  the ladder ended with a bisection still due, ``ladder_stop`` = "max_bisections");
+  ``nan_record`` (neither of the two) when the ladder is not run. ``JAMMING_POINT_COLUMNS``
+  are the keys packings.csv takes from it.
 """
 
 from __future__ import annotations
@@ -70,6 +71,7 @@ __all__ = [
     "HERTZ_Z_EXPONENT",
     "Z_COLUMNS",
     "JAMMING_POINT_COLUMNS",
+    "LADDER_STOPS",
     "power_law_limit",
     "jamming_point",
     "jamming_bracket",
@@ -84,6 +86,14 @@ HERTZ_PHI_EXPONENT = 2.0 / 3.0
 HERTZ_Z_EXPONENT = 1.0 / 3.0
 #: Z columns of the ladder: the packing's own rattler rule, then both rules.
 Z_COLUMNS = ("Z", "Z_rattler2", "Z_rattler4")
+#: Why a ladder ended, the ``ladder_stop`` of its record: the reason the deck's last run
+#: wrote (lammps_inputs/jamming_point.in, ladder_stop.txt), or the step's limit on the runs.
+LADDER_STOPS = {
+    "p_stop": "an unloading rung at p* <= p_stop, with min_rungs settled unloading rungs",
+    "max_rungs": "the deck's max_rungs rungs reached first (also while a bisection was due)",
+    "unjammed": "the packing unjammed within bisect_dphi of the last jammed rung (or at rung 0)",
+    "max_bisections": "still bisecting after MAX_BISECTIONS (analysis.steps.jamming_point)",
+}
 #: What packings.csv takes from the record.
 JAMMING_POINT_COLUMNS = [
     "phi_J", "phi_J_err", "phi_J_sys", "phi_J_free", "phi_exponent_free",
@@ -308,14 +318,19 @@ def ladder_record(
     wall_s: float,
     settings: Mapping[str, Any],
     criteria: Mapping[str, Any],
-    bisected: bool = True,
+    ladder_stop: str,
 ) -> dict:
     """The ``jamming_point.json`` record of one ladder (without ``versions``, the step's):
     ``sp``, ``fit_ladder``, ``jamming_point_wall_s`` (wall_s, seconds), ``md_steps`` (the
-    span of the ladder's ``step`` column), ``settings`` and ``criteria`` (copies), and
-    ``bisection_complete`` (``bisected``: False when the ladder ended still asking for a
-    bisection, so that its last unjamming dilation is wider than bisect_dphi and
-    phi_unjammed a looser bound than the ladder aims at; ``method`` then says so)."""
+    span of the ladder's ``step`` column), ``settings`` and ``criteria`` (copies),
+    ``ladder_stop`` (why the ladder ended, a key of ``LADDER_STOPS``; ValueError for
+    another) and ``bisection_complete`` (False for ``ladder_stop`` = "max_bisections": the
+    ladder ended still asking for a bisection, so that its last unjamming dilation is wider
+    than bisect_dphi and phi_unjammed a looser bound than the ladder aims at; ``method``
+    then says so)."""
+    if ladder_stop not in LADDER_STOPS:
+        raise ValueError(f"ladder_stop {ladder_stop!r} is not one of {list(LADDER_STOPS)}")
+    bisected = ladder_stop != "max_bisections"
     step = np.asarray(ladder["step"])
     fit = fit_ladder(ladder, min_rungs)
     if not bisected:
@@ -329,7 +344,8 @@ def ladder_record(
         "md_steps": int(step.max() - step.min()),
         "settings": dict(settings),
         "criteria": dict(criteria),
-        "bisection_complete": bool(bisected),
+        "ladder_stop": ladder_stop,
+        "bisection_complete": bisected,
     }
 
 

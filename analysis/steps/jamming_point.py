@@ -21,8 +21,11 @@ Outputs
   ``phi_J_free``, ``phi_exponent_free``, ``Z_J``..., ``Z_rattler4_J``...), the unjammed
   bound ``phi_unjammed`` (the rung that unjammed, NaN if none; an extrapolated phi_J below
   it has the gap added to ``phi_J_sys``), ``jamming_point_wall_s`` (LAMMPS ladder),
-  ``md_steps``, the settings and criteria, ``bisection_complete`` (False when the ladder
-  still asked for a bisection after ``MAX_BISECTIONS``, ``run_ladder``), and ``versions``.
+  ``md_steps``, the settings and criteria, ``ladder_stop`` (why the ladder ended:
+  "p_stop", "max_rungs" (logged as a warning), "unjammed", or "max_bisections";
+  ``analysis.jamming_point.LADDER_STOPS``), ``bisection_complete`` (False when the ladder
+  still asked for a bisection after ``MAX_BISECTIONS``, ``ladder_stop`` = "max_bisections";
+  ``run_ladder``), ``deck_sha256`` and ``versions``.
 
 Z of a rung, the fits and the record are the core's (``analysis.jamming_point``); this
 step runs LAMMPS, reads the rungs and writes.
@@ -50,7 +53,7 @@ from analysis.io import (
     versions,
     write_stamp,
 )
-from analysis.jamming_point import ladder_record, nan_record, rung_coordination
+from analysis.jamming_point import LADDER_STOPS, ladder_record, nan_record, rung_coordination
 
 log = logging.getLogger("analysis.steps.jamming_point")
 
@@ -59,6 +62,9 @@ DECK = Path(__file__).resolve().parents[2] / "lammps_inputs" / "jamming_point.in
 #: most max_dphi ~ 2e-3 down to bisect_dphi = 1e-4: about 5; the deck's max_rungs also
 #: bounds them).
 MAX_BISECTIONS = 20
+#: What a run of the deck writes in ladder_stop.txt: why it ended (the ``LADDER_STOPS`` the
+#: deck decides, or "bisect": a bisection is due, bisect.txt holds its -var values).
+DECK_STOPS = (*(k for k in LADDER_STOPS if k != "max_bisections"), "bisect")
 
 
 class JammingPointFailed(RuntimeError):
@@ -125,14 +131,16 @@ def ladder_variables(pk: dict, settings: dict[str, Any]) -> dict[str, Any]:
 
 def run_ladder(
     work: Path, restart, deck_vars: dict, lammps: dict, *, sp: str, deck: Path
-) -> tuple[float, bool]:
+) -> tuple[float, str]:
     """Run jamming_point.in on ``restart`` in a fresh ``work`` folder, and again for each
     bisection it asks for (``bisect.txt``: the -var values of a run resumed from the last
     jammed rung, ``jammed.restart``), at most ``MAX_BISECTIONS`` times. Returns the wall
-    time (s) of all runs and whether the bisection is complete: False when the last run
-    still asked for one (its unjamming dilation is wider than bisect_dphi; the ladder is
-    kept as it is, with a warning). Raises ``JammingPointFailed`` when LAMMPS fails or did
-    not restore the contact history."""
+    time (s) of all runs and why the ladder ended (``LADDER_STOPS``): the reason the last
+    run wrote in ladder_stop.txt (a warning when it is "max_rungs"), or "max_bisections"
+    when the last run still asked for a bisection (its unjamming dilation is wider than
+    bisect_dphi; the ladder is kept as it is, with a warning). Raises
+    ``JammingPointFailed`` when LAMMPS fails, did not restore the contact history, or
+    wrote no reason."""
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     shutil.copyfile(deck, work / "jamming_point.in")
@@ -142,16 +150,32 @@ def run_ladder(
     resume: dict[str, str] = {}
     for run in range(MAX_BISECTIONS + 1):
         _run_deck(work, run, {**deck_vars, **resume}, lammps, env, sp)
+        stop = _deck_stop(work, sp)
         bisect = work / "bisect.txt"
         if not bisect.is_file():
-            return time.time() - t0, True
+            if stop == "max_rungs":
+                log.warning("%s: the ladder ended at the deck's max_rungs, neither at p_stop "
+                            "nor unjammed (a bisection may have been cut short)", sp)  # fmt: skip
+            return time.time() - t0, stop
         words = bisect.read_text().split()
         bisect.unlink()
         resume = dict(zip(words[::2], words[1::2], strict=True))
         resume["restart_file"] = "jammed.restart"
     log.warning("%s: the ladder still asked for a bisection after MAX_BISECTIONS = %d: "
                 "stopped there, bisection incomplete", sp, MAX_BISECTIONS)  # fmt: skip
-    return time.time() - t0, False
+    return time.time() - t0, "max_bisections"
+
+
+def _deck_stop(work: Path, sp: str) -> str:
+    """The reason (``DECK_STOPS``) that the run of the deck just ended in ``work`` wrote in
+    ladder_stop.txt; the file is removed. ``JammingPointFailed`` without one."""
+    path = work / "ladder_stop.txt"
+    stop = path.read_text().strip() if path.is_file() else ""
+    if stop not in DECK_STOPS:
+        raise JammingPointFailed(f"{sp}: jamming_point.in wrote no reason in {path} "
+                                 f"(got {stop!r}; expected one of {DECK_STOPS})")  # fmt: skip
+    path.unlink()
+    return stop
 
 
 def _run_deck(work: Path, run: int, run_vars: dict, lammps: dict, env: dict, sp: str) -> None:
@@ -227,19 +251,19 @@ def jamming_point(
         return rec
     pk = read_json(summary)
     work = Path(work_dir).resolve()
-    wall, bisected = run_ladder(work, restart, ladder_variables(pk, settings), lammps, sp=sp,
-                                deck=deck)  # fmt: skip
+    wall, stop = run_ladder(work, restart, ladder_variables(pk, settings), lammps, sp=sp,
+                            deck=deck)  # fmt: skip
     table = read_ladder(
         work, int(pk["N"]), criteria["force_tol"], criteria["min_contacts"], settings["p_floor"]
     )
     rec = ladder_record(sp, table, min_rungs=settings["min_rungs"], wall_s=wall,
-                        settings=settings, criteria=criteria, bisected=bisected)  # fmt: skip
+                        settings=settings, criteria=criteria, ladder_stop=stop)  # fmt: skip
     rec["deck_sha256"] = deck_sha256(deck)
     rec["versions"] = versions()
     atomic_write_csv(table, ladder, {"step": "jamming_point", "sp": sp, "restart": str(restart)})
     atomic_write_json(rec, record)
     shutil.rmtree(work, ignore_errors=True)
     log.info("%s: phi_J = %.5f +- %.5f (sys %.5f; exponent free %.5f), Z_J = %.3f over %d rungs "
-             "in %.0f s", sp, rec["phi_J"], rec["phi_J_err"], rec["phi_J_sys"], rec["phi_J_free"],
-             rec["Z_J"], rec["n_rungs"], wall)  # fmt: skip
+             "in %.0f s (ended: %s)", sp, rec["phi_J"], rec["phi_J_err"], rec["phi_J_sys"],
+             rec["phi_J_free"], rec["Z_J"], rec["n_rungs"], wall, stop)  # fmt: skip
     return rec

@@ -14,7 +14,7 @@ import yaml
 
 from analysis.campaign import packing_params, state_points, validate_config
 from analysis.fluctuations import homogeneous
-from analysis.io import read_lammps_dump
+from analysis.io import read_json, read_lammps_dump
 from analysis.jamming_point import fit_ladder, jamming_bracket, jamming_point, power_law_limit
 from analysis.packing import coordination_rules
 from analysis.steps.jamming_point import jamming_point as jamming_point_step
@@ -252,7 +252,11 @@ def test_an_unjamming_dilation_is_bisected_back_from_the_last_jammed_rung(plain,
     # (or at p_stop); phi_J is bracketed there, above the densest unjammed rung
     lowest = min(jammed["phi"].min(), lad[lad["jammed"]]["phi"].min())
     assert rec["phi_unjammed"] == pytest.approx(unjammed["phi"].max())
-    assert lowest - rec["phi_unjammed"] <= 1e-4 + 1e-9 or unload["pstar"].min() <= 1e-7
+    assert rec["ladder_stop"] in ("unjammed", "p_stop") and rec["bisection_complete"]
+    if rec["ladder_stop"] == "unjammed":
+        assert not lad["jammed"].iloc[-1] and lowest - rec["phi_unjammed"] <= 1e-4 + 1e-9
+    else:
+        assert unload["pstar"].min() <= 1e-7
     assert rec["phi_unjammed"] - 1e-9 <= rec["phi_J"] <= lowest + 1e-9
 
 
@@ -273,7 +277,37 @@ def test_a_packing_made_below_p_stop_still_gets_its_limit(plain, tmp_path):
     lad = pd.read_csv(tmp_path / "ladder.csv")
     unload = lad[(lad["branch"] == "unload") & lad["jammed"] & lad["settled"]]
     assert len(unload) >= settings["min_rungs"] or not lad["jammed"].all()
+    # and the record says which: at p_stop on the min_rungs-th settled rung, or unjammed
+    if rec["ladder_stop"] == "p_stop":
+        assert len(unload) == settings["min_rungs"] and lad["jammed"].all()
+    else:
+        assert rec["ladder_stop"] == "unjammed" and not lad["jammed"].iloc[-1]
     assert np.isfinite(rec["phi_J"]) and rec["phi_J"] <= s["phi_lammps"]
+
+
+def test_a_ladder_cut_at_max_rungs_says_so(plain, tmp_path, caplog):
+    """The deck with max_rungs = 2: the ladder ends at rung 2, jammed, with two unloading
+    rungs (fewer than min_rungs = 3, so p_stop cannot have ended it); the record's
+    ladder_stop is max_rungs and the step warns."""
+    cfg, sp_id, s, out = plain
+    deck = tmp_path / "jamming_point.in"
+    text = (ROOT / "lammps_inputs" / "jamming_point.in").read_text()
+    assert "variable max_rungs    index 40\n" in text
+    deck.write_text(text.replace("variable max_rungs    index 40\n",
+                                 "variable max_rungs    index 2\n"))  # fmt: skip
+    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
+    settings = copy.deepcopy(cfg["jamming_point"])
+    rec = jamming_point_step(
+        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
+        tmp_path / "ladder.csv", sp=sp_id, settings=settings, criteria=crit,
+        lammps=cfg["lammps"], work_dir=tmp_path / "work", deck=deck,
+    )  # fmt: skip
+    lad = pd.read_csv(tmp_path / "ladder.csv")
+    assert lad["rung"].tolist() == [0, 1, 2] and lad["jammed"].all()
+    assert (lad["branch"] == "unload").sum() == 2 < settings["min_rungs"]
+    assert rec["ladder_stop"] == "max_rungs" and rec["bisection_complete"] is True
+    assert read_json(tmp_path / "jp.json")["ladder_stop"] == "max_rungs"
+    assert "max_rungs" in caplog.text and sp_id in caplog.text
 
 
 def test_a_ladder_deck_edit_reruns_the_ladders_made_with_the_old_deck(tmp_path):
