@@ -65,6 +65,7 @@ import numpy as np
 from scipy import optimize
 
 from analysis.packing import coordination, coordination_rules, force_carrying
+from analysis.tables import JAMMING_POINT_COLUMNS  # what packings.csv takes from the record
 
 __all__ = [
     "HERTZ_PHI_EXPONENT",
@@ -94,12 +95,6 @@ LADDER_STOPS = {
     "unjammed": "the packing unjammed within bisect_dphi of the last jammed rung (or at rung 0)",
     "max_bisections": "still bisecting after MAX_BISECTIONS (analysis.steps.jamming_point)",
 }
-#: What packings.csv takes from the record.
-JAMMING_POINT_COLUMNS = [
-    "phi_J", "phi_J_err", "phi_J_sys", "phi_J_free", "phi_exponent_free",
-    "Z_J", "Z_J_err", "Z_J_sys", "Z_rattler2_J", "Z_rattler2_J_err",
-    "Z_rattler4_J", "Z_rattler4_J_err", "phi_unjammed", "n_rungs", "jamming_point_wall_s",
-]  # fmt: skip
 
 
 def _linear_limit(u: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:

@@ -205,6 +205,49 @@ HOMOGENEITY = _cols(
 )
 HOMOGENEITY_COLUMNS = [c.name for c in HOMOGENEITY]
 
+#: The columns of packings.csv from rule characterise's records, after the state point.
+CHARACTERISED = _cols(
+    ("phi", "", "volume fraction of the jammed packing"),
+    ("Z", "", "mechanical coordination: force-carrying contacts per grain, rattlers removed"),
+    ("Z_rattler2", "", "Z with rattlers = grains with fewer than 2 contacts"),
+    ("Z_rattler4", "", "Z with rattlers = grains with fewer than 4 contacts"),
+    ("z", "", "geometric coordination: contacts with gap <= gap_tol d per grain"),
+    ("pressure", "Pa", "final pressure"),
+    ("rattler_fraction", "", "fraction of grains removed as rattlers"),
+    ("pstar", "", "reduced pressure p/G"),
+    ("kinetic_energy_star", "", "reduced kinetic energy E_kin/(N V_g G)"),
+    ("net_force_star", "", "mean net force on a grain / (G d^2)"),
+    ("mean_overlap", "d", "mean overlap of the contacts"),
+    ("xmu", "", "the friction coefficient LAMMPS ran with (1e4 for mu = inf)"),
+    ("md_steps", "", "MD steps of all attempts"),
+    ("wall_time_s", "s", "wall time of all attempts"),
+    ("id", "", "state-point id"),
+    ("attempts", "", "LAMMPS runs it took"),
+    ("resumed", "", "whether the packing resumed from a checkpoint"),
+)
+#: The state point and ``CHARACTERISED``: what every characterise.json gives packings.csv.
+CHARACTERISED_COLUMNS = [c.name for c in (*_sp(), *CHARACTERISED)]
+
+#: The columns of packings.csv from rule jamming_point's ``jamming_point.json`` records.
+JAMMING_POINT = _cols(
+    ("phi_J", "", "jamming point phi_J as p -> 0 (rule jamming_point; NaN without one)"),
+    ("phi_J_err", "", "statistical error of phi_J"),
+    ("phi_J_sys", "", "systematic error of phi_J"),
+    ("phi_J_free", "", "phi_J with the Hertz exponent free"),
+    ("phi_exponent_free", "", "the fitted exponent of phi - phi_J ~ p^a"),
+    ("Z_J", "", "Z as p -> 0"),
+    ("Z_J_err", "", "statistical error of Z_J"),
+    ("Z_J_sys", "", "systematic error of Z_J"),
+    ("Z_rattler2_J", "", "Z_J under the < 2 rattler rule"),
+    ("Z_rattler2_J_err", "", "error of Z_rattler2_J"),
+    ("Z_rattler4_J", "", "Z_J under the < 4 rattler rule"),
+    ("Z_rattler4_J_err", "", "error of Z_rattler4_J"),
+    ("phi_unjammed", "", "the densest rung of the ladder that unjammed"),
+    ("n_rungs", "", "rungs of the pressure ladder"),
+    ("jamming_point_wall_s", "s", "wall time of the ladder"),
+)
+JAMMING_POINT_COLUMNS = [c.name for c in JAMMING_POINT]
+
 PACKINGS = Table(
     "packings",
     "packings_table",
@@ -213,39 +256,9 @@ PACKINGS = Table(
     "homogeneity and its jamming point.",
     _cols(
         _sp(),
-        ("phi", "", "volume fraction of the jammed packing"),
-        ("Z", "", "mechanical coordination: force-carrying contacts per grain, rattlers removed"),
-        ("Z_rattler2", "", "Z with rattlers = grains with fewer than 2 contacts"),
-        ("Z_rattler4", "", "Z with rattlers = grains with fewer than 4 contacts"),
-        ("z", "", "geometric coordination: contacts with gap <= gap_tol d per grain"),
-        ("pressure", "Pa", "final pressure"),
-        ("rattler_fraction", "", "fraction of grains removed as rattlers"),
-        ("pstar", "", "reduced pressure p/G"),
-        ("kinetic_energy_star", "", "reduced kinetic energy E_kin/(N V_g G)"),
-        ("net_force_star", "", "mean net force on a grain / (G d^2)"),
-        ("mean_overlap", "d", "mean overlap of the contacts"),
-        ("xmu", "", "the friction coefficient LAMMPS ran with (1e4 for mu = inf)"),
-        ("md_steps", "", "MD steps of all attempts"),
-        ("wall_time_s", "s", "wall time of all attempts"),
-        ("id", "", "state-point id"),
-        ("attempts", "", "LAMMPS runs it took"),
-        ("resumed", "", "whether the packing resumed from a checkpoint"),
+        CHARACTERISED,
         HOMOGENEITY,
-        ("phi_J", "", "jamming point phi_J as p -> 0 (rule jamming_point; NaN without one)"),
-        ("phi_J_err", "", "statistical error of phi_J"),
-        ("phi_J_sys", "", "systematic error of phi_J"),
-        ("phi_J_free", "", "phi_J with the Hertz exponent free"),
-        ("phi_exponent_free", "", "the fitted exponent of phi - phi_J ~ p^a"),
-        ("Z_J", "", "Z as p -> 0"),
-        ("Z_J_err", "", "statistical error of Z_J"),
-        ("Z_J_sys", "", "systematic error of Z_J"),
-        ("Z_rattler2_J", "", "Z_J under the < 2 rattler rule"),
-        ("Z_rattler2_J_err", "", "error of Z_rattler2_J"),
-        ("Z_rattler4_J", "", "Z_J under the < 4 rattler rule"),
-        ("Z_rattler4_J_err", "", "error of Z_rattler4_J"),
-        ("phi_unjammed", "", "the densest rung of the ladder that unjammed"),
-        ("n_rungs", "", "rungs of the pressure ladder"),
-        ("jamming_point_wall_s", "s", "wall time of the ladder"),
+        JAMMING_POINT,
         (
             "homogeneous",
             "",

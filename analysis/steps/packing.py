@@ -64,7 +64,7 @@ from analysis.io import (
     write_table,
 )
 from analysis.steps.homogeneity import gas_dumps_structure
-from analysis.tables import HOMOGENEITY_COLUMNS
+from analysis.tables import CHARACTERISED_COLUMNS, HOMOGENEITY_COLUMNS
 
 log = logging.getLogger("analysis.steps.packing")
 
@@ -832,30 +832,8 @@ def _run_gas(work: Path, gas_id: str, params, lammps, deck: Path) -> tuple[list[
     return cmd, wall, digest
 
 
-TABLE_COLUMNS = [
-    *STATE_POINT_COLUMNS,
-    "phi",
-    "Z",
-    "Z_rattler2",
-    "Z_rattler4",
-    "z",
-    "pressure",
-    "rattler_fraction",
-    "pstar",
-    "kinetic_energy_star",
-    "net_force_star",
-    "mean_overlap",
-    "xmu",
-    "md_steps",
-    "wall_time_s",
-    "id",
-    "attempts",
-    "resumed",
-]
-
-
 def packings_table(records, table, homogeneity=(), jamming_point=(), homogeneity_sigma=2.0):
-    """Step ``packings_table``: one row per packing (``TABLE_COLUMNS``, then the
+    """Step ``packings_table``: one row per packing (``CHARACTERISED_COLUMNS``, then the
     ``HOMOGENEITY_COLUMNS`` of the ``homogeneity`` records, then the
     ``JAMMING_POINT_COLUMNS`` of the ``jamming_point`` records, then ``homogeneous``),
     sorted by state point.
@@ -887,13 +865,13 @@ def packings_table(records, table, homogeneity=(), jamming_point=(), homogeneity
 
 
 def _packing_rows(records) -> pd.DataFrame:
-    """The ``TABLE_COLUMNS`` of the ``characterise.json`` records (NaN for a key a record
+    """The ``CHARACTERISED_COLUMNS`` of the ``characterise.json`` records (NaN for a key a record
     lacks), sorted by state point."""
     df = pd.DataFrame([read_json(f) for f in records])
-    for col in TABLE_COLUMNS:
+    for col in CHARACTERISED_COLUMNS:
         if col not in df:
             df[col] = float("nan")
-    return df[TABLE_COLUMNS].sort_values(STATE_POINT_COLUMNS, kind="stable")
+    return df[CHARACTERISED_COLUMNS].sort_values(STATE_POINT_COLUMNS, kind="stable")
 
 
 def _homogeneity_rows(homogeneity) -> pd.DataFrame:
