@@ -223,17 +223,24 @@ def test_a_ladder_whose_first_dilation_unjams_brackets_phi_J_from_its_top_rung()
     assert np.isnan(fit["Z_J"])
 
 
+def edited_deck(tmp_path, old: str, new: str):
+    """A copy of lammps_inputs/jamming_point.in in tmp_path with the line ``old`` (which
+    must be there) replaced by ``new``."""
+    text = (ROOT / "lammps_inputs" / "jamming_point.in").read_text()
+    assert old in text
+    deck = tmp_path / "jamming_point.in"
+    deck.write_text(text.replace(old, new))
+    return deck
+
+
 def test_an_unjamming_dilation_is_bisected_back_from_the_last_jammed_rung(plain, tmp_path):
     """The tiny packing's ladder with every unloading step 30 times its Hertz estimate (capped
     at max_dphi): each dilation overshoots into the unjammed state. The deck reads the last
     jammed rung's restart again and halves the dilation until the jammed and unjammed rungs
     are at most bisect_dphi = 1e-4 apart, so phi_J is bracketed to that step."""
     cfg, sp_id, s, out = plain
-    deck = tmp_path / "jamming_point.in"
-    text = (ROOT / "lammps_inputs" / "jamming_point.in").read_text()
-    assert "variable unload_fraction index 0.6 " in text
-    deck.write_text(text.replace("variable unload_fraction index 0.6 ",
-                                 "variable unload_fraction index 30 "))  # fmt: skip
+    deck = edited_deck(tmp_path, "variable unload_fraction index 0.6 ",
+                       "variable unload_fraction index 30 ")  # fmt: skip
     crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
     rec = jamming_point_step(
         out / "final.restart", out / "summary.json", tmp_path / "jp.json",
@@ -290,11 +297,8 @@ def test_a_ladder_cut_at_max_rungs_says_so(plain, tmp_path, caplog):
     rungs (fewer than min_rungs = 3, so p_stop cannot have ended it); the record's
     ladder_stop is max_rungs and the step warns."""
     cfg, sp_id, s, out = plain
-    deck = tmp_path / "jamming_point.in"
-    text = (ROOT / "lammps_inputs" / "jamming_point.in").read_text()
-    assert "variable max_rungs    index 40\n" in text
-    deck.write_text(text.replace("variable max_rungs    index 40\n",
-                                 "variable max_rungs    index 2\n"))  # fmt: skip
+    deck = edited_deck(tmp_path, "variable max_rungs    index 40\n",
+                       "variable max_rungs    index 2\n")  # fmt: skip
     crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
     settings = copy.deepcopy(cfg["jamming_point"])
     rec = jamming_point_step(
