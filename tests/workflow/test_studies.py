@@ -22,6 +22,7 @@ from analysis.steps.fluctuations import fluctuations
 from analysis.steps.homogeneity import homogeneity
 from analysis.steps.packing import packings_table
 from analysis.studies import (
+    comparison,
     cost,
     crystallinity,
     force_balance,
@@ -156,6 +157,33 @@ PAGE_RENDERS = {
         [tables(n) for n in ("paper_scale_n5e4_line", "paper_scale_seeds", "paper_scale_n3000")]
     ),  # fmt: skip
 }
+
+
+def test_comparison_page_counts_tests_only_and_lists_the_rest(tmp_path):
+    from analysis.comparison import COMPARISON_COLUMNS
+
+    rows = [
+        ("phi_RCP", 0.64, 0.005, 0.6381, 0.0003, float("nan"), -0.0019, -0.39, True, "test", ""),
+        ("Z at mu = inf", 4, 0.05, 4.221, 0.030, float("nan"), 0.221, 3.8, False, "test", ""),
+        ("s(phi_RCP), grown", 1.1, 0.05, float("nan"), float("nan"), float("nan"),
+         float("nan"), float("nan"), False, "test", "no value"),
+        ("X = inf at each line's loosest packing", float("inf"), 0, float("inf"), 0, 0, 0, 0,
+         True, "by_construction", "cannot fail: phi_rlp = lowest"),
+    ]  # fmt: skip
+    pd.DataFrame(rows, columns=COMPARISON_COLUMNS).to_csv(tmp_path / "paper_comparison.csv")
+    page = comparison.render(tmp_path, "c")
+    assert "**1 of 2 tests agree**" in page  # the row without a value is not counted
+    assert "1 rows hold by construction and are not counted" in page
+    tests = page.split("## Tests")[1].split("## Rows")[0]
+    assert "| phi_RCP " in tests and "-0.4 sigma" in tests and "| no value " in tests
+    assert "X = inf" not in tests  # listed below, not among the tests
+    assert "- X = inf at each line's loosest packing: inf" in page
+    assert "cannot fail: phi_rlp = lowest" in page
+    pd.DataFrame(rows, columns=COMPARISON_COLUMNS).drop(columns="kind").to_csv(
+        tmp_path / "paper_comparison.csv"
+    )
+    with pytest.raises(ValueError, match="paper_comparison.csv has no column kind"):
+        comparison.render(tmp_path, "c")
 
 
 @pytest.mark.parametrize("page", PAGE_RENDERS)
@@ -418,6 +446,7 @@ def test_target_studies_plans_every_page_and_the_record(tmp_path):
         "campaign_record", "study_physics", "study_history", "study_sigma2_form",
         "study_n_stability", "study_seeds", "study_seeds_physics", "study_n5e4",
         "study_crystallinity", "study_force_balance", "study_status", "study_cost",
+        "study_comparison",
     }  # fmt: skip
 
 

@@ -26,6 +26,7 @@ localrules:
     studies,
     campaign_record,
     study_physics,
+    study_comparison,
     study_history,
     study_seeds,
     study_seeds_physics,
@@ -60,6 +61,7 @@ STUDY_PAGES = [
     f"{STUDIES_OUT}/{page}.md"
     for page in [
         "physics",
+        "comparison",
         "history",
         "sigma2_form",
         "crystallinity",
@@ -134,6 +136,22 @@ rule study_physics:
         name=CAMPAIGN,
     script:
         "../scripts/study_physics.py"
+
+
+rule study_comparison:
+    input:
+        ST["paper_comparison"],
+    output:
+        f"{STUDIES_OUT}/comparison.md",
+    log:
+        f"{RESULTS}/logs/study_comparison.log",
+    conda:
+        "../envs/jammed.yaml"
+    params:
+        tables=lambda w, input: str(Path(input[0]).parent),
+        name=CAMPAIGN,
+    script:
+        "../scripts/study_comparison.py"
 
 
 rule study_history:
