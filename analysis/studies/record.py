@@ -108,7 +108,8 @@ def campaign_record(tables, record_dir, docs_dir, figures: dict, configfiles, pr
     manifest.yaml) and its ``figures`` ({name: png}) in ``docs_dir``.
 
     name: the campaign's name (default: the folder's); published_docs: the docs folder the
-    manifest names for the figures (default ``docs_dir``); commit: the code's commit (default:
+    manifest names for the figures and pages (None: ``docs_dir``; "": none, the campaign
+    publishes no docs, so the manifest lists none); commit: the code's commit (default:
     ``git_commit()`` of the working directory); pages: the names of the study pages that rule
     studies publishes beside the figures (listed in the manifest, so that the next
     publication removes those it no longer makes).
@@ -116,7 +117,9 @@ def campaign_record(tables, record_dir, docs_dir, figures: dict, configfiles, pr
     record_dir = Path(record_dir)
     copy_tables(tables, record_dir / "tables")
     figs = copy_figures(figures, docs_dir)
-    if published_docs:
+    if published_docs == "":
+        figs, pages = [], []
+    elif published_docs:
         figs = [Path(published_docs) / f.name for f in figs]
     commit = commit or git_commit()
     pages = [Path(published_docs or docs_dir) / p for p in pages]
@@ -125,7 +128,7 @@ def campaign_record(tables, record_dir, docs_dir, figures: dict, configfiles, pr
     write_manifest(record, record_dir / "manifest.yaml")
 
 
-def published_docs(record_dir) -> set[str]:
+def listed_docs(record_dir) -> set[str]:
     """Names of the docs files (pages and figures) that the manifest in ``record_dir``
     lists: what the campaign's last publication wrote (empty when there is none)."""
     path = Path(record_dir) / "manifest.yaml"
@@ -144,7 +147,7 @@ def publish(files, record, docs_dir="", record_dir="") -> list[Path]:
     publishes nothing there. The files written."""
     out = []
     if docs_dir and record_dir:
-        for stale in published_docs(record_dir) - {Path(f).name for f in files}:
+        for stale in listed_docs(record_dir) - {Path(f).name for f in files}:
             (Path(docs_dir) / stale).unlink(missing_ok=True)
     if docs_dir:
         for f in map(Path, files):

@@ -135,7 +135,12 @@ def test_publish_removes_the_pages_the_previous_version_made_and_no_longer_makes
     docs = sorted(p.name for p in (repo / "docs").iterdir())
     assert docs == ["README.md", "cost.md", "physics.md"]  # seeds.md (version 1 only) gone
     assert (repo / "docs" / "physics.md").read_text() == "version 2: physics.md\n"
-    assert record.published_docs(repo / "campaign") == {"physics.md", "cost.md"}
+    assert record.listed_docs(repo / "campaign") == {"physics.md", "cost.md"}
+    # a campaign that publishes no docs (studies.docs_dir empty) lists none
+    record.campaign_record(src, tmp_path / "bare", made, {}, ["config.yaml"], pages=pages,
+                           published_docs="", commit="abc")  # fmt: skip
+    bare = yaml.safe_load((tmp_path / "bare" / "manifest.yaml").read_text())
+    assert bare["pages"] == [] and bare["figures"] == []
 
 
 # ------------------------------------------------------------------ pages from tables
