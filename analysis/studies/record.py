@@ -78,6 +78,13 @@ def copy_figures(figures: dict, docs_dir) -> list[Path]:
     return out
 
 
+def in_checkout(path, root=".") -> str:
+    """``path`` relative to the checkout ``root`` when it lies inside it (a manifest names
+    the config files as the repository holds them, not where one machine keeps them)."""
+    path, root = Path(path).resolve(), Path(root).resolve()
+    return str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
+
+
 def manifest(name, record_dir, configfiles, commit, figures=(), previous=(), pages=()) -> dict:
     """The manifest of the campaign folder ``record_dir`` (its ``tables/`` as they are);
     ``pages`` and ``figures`` are the docs files its publication writes."""
@@ -85,7 +92,7 @@ def manifest(name, record_dir, configfiles, commit, figures=(), previous=(), pag
     packings = pd.read_csv(tables / "packings.csv")
     return {
         "campaign": name,
-        "config": [str(c) for c in configfiles],
+        "config": [in_checkout(c) for c in configfiles],
         "recorded_at_commit": commit,
         "packings": int(len(packings)),
         "N": sorted(int(n) for n in packings["N"].unique()),

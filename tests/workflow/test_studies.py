@@ -141,6 +141,8 @@ def test_publish_removes_the_pages_the_previous_version_made_and_no_longer_makes
                            published_docs="", commit="abc")  # fmt: skip
     bare = yaml.safe_load((tmp_path / "bare" / "manifest.yaml").read_text())
     assert bare["pages"] == [] and bare["figures"] == []
+    assert record.in_checkout(ROOT / "config" / "paper.yaml", ROOT) == "config/paper.yaml"
+    assert record.in_checkout(tmp_path / "x.yaml", ROOT) == str((tmp_path / "x.yaml").resolve())
 
 
 # ------------------------------------------------------------------ pages from tables
