@@ -165,8 +165,10 @@ def publish(files, record, docs_dir="", record_dir="") -> list[Path]:
     if record_dir:
         src, dst = Path(record), Path(record_dir)
         (dst / "tables").mkdir(parents=True, exist_ok=True)
-        # the results_dir's checksum sidecars stay there: the manifest holds every sha256
-        tables = [p for p in sorted((src / "tables").iterdir()) if not is_sidecar(p)]
+        # the tables the manifest lists, no more: the results_dir's checksum sidecars and
+        # Snakemake's marker of a directory output (.snakemake_timestamp) stay there
+        listed = yaml.safe_load((src / "manifest.yaml").read_text())["tables"]
+        tables = [src / "tables" / name for name in sorted(listed)]
         names = {p.name for p in tables}
         for stale in [p for p in (dst / "tables").iterdir() if p.name not in names]:
             stale.unlink()

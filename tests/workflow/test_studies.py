@@ -106,6 +106,7 @@ def test_record_copies_tables_compressed_and_writes_the_manifest(tmp_path):
     repo = tmp_path / "repo"
     (repo / "campaign" / "tables").mkdir(parents=True)
     (repo / "campaign" / "tables" / "old.csv").write_text("x\n")
+    (rec / "tables" / ".snakemake_timestamp").write_text("")  # a directory output's marker
     out = record.publish([tmp_path / "docs" / "fig1.png"], rec, repo / "docs", repo / "campaign")
     fig1 = (tmp_path / "docs" / "fig1.png").read_bytes()
     assert (repo / "docs" / "fig1.png").read_bytes() == fig1
