@@ -44,6 +44,7 @@ lammps:
 studies:
   docs_dir: docs/paper_scale
   record_dir: campaigns/paper_scale
+  n_stability_reference: campaigns/paper_scale_v4_n2000/tables
   previous_versions:
     - "version 3 (70 packings, phi_i up to 0.62, no drag): git show 93bf6d0:campaigns/paper_scale/README.md"
     - "version 2 (55 packings; dense fluid prepared in 10 + 10 d/v): git show 69cc661:docs/paper_scale/v2/README.md"

@@ -1,0 +1,42 @@
+campaign: paper_scale_v4_n2000
+config:
+- config/paper_scale_v4.yaml
+- config/paper_scale_v4_n2000.yaml
+- config.yaml
+recorded_at_commit: 57bb526
+packings: 45
+N:
+- 2000
+tables:
+  equation_of_state.csv: aadbe7f420e2f9f0eddc8308dcbca7204a931b1d9672306e0152c72e82c31411
+  equation_of_state.csv.provenance.json: c10ad38a918cf672b9c0d803d20532c7ba41dc18fcd1bfe50f9b10b9af959743
+  fluctuation_density.csv: 23c072f9e17ff36998f014de1589dea71d85e911364df8fcd9de104c3f457cea
+  fluctuation_density.csv.provenance.json: 3e66ff50fc585905af2618d8b8188c31f6a94ba9c08a255c857438b4e1e0c28c
+  fluctuations.csv.provenance.json: 709162ab1717e9b92ae87977b0656b39cb1c4c3df762141a547ea7ccc6c40f7a
+  fluctuations.csv.xz: 1b9a8efceab82a76090eb9a29f477bc440af324f006cb258622a91496d8691ee
+  kgamma.csv: a9e056a58d045432e200f2ce23fcdda6123938407be7f9d2d4495273f82df3a2
+  kgamma.csv.provenance.json: 336b337cc0c0bcfdf87380c9b0afec062cb857b82160bbc5ce89d2bb8574f5f6
+  kgamma_histograms.csv: 9a5502d3ad70dcf522f078c2b88a5b0484c4522df15158f20618c812f21c1b0c
+  kgamma_histograms.csv.provenance.json: d277efb1c2d4fce261dec0a7507e45fdf252110864cd6bf33ad1887c7d23f289
+  meso.csv: a94ae4f7b1a8b06ed60038980d0c2fc8c9981df564ee4d57f3885dca1a4d4f00
+  meso.csv.provenance.json: dc6c176c2915e5268f8c621d0c9fd080b76c6d8e029569eb1a39fc0fd8b34ddf
+  overlapping_histograms.csv: 9e81804a025fc36a553876c38c9bad0cf66275fd0edf6a79cbd1303d363c7249
+  overlapping_histograms.csv.provenance.json: 9cb60ba22aa1b55ebfc339225eaf1b169af2d28b8b8ba8ca4b8ef6530d3e4a5a
+  packings.csv: af3f6ab3436bddafb5b84275115a5829abcc06c5d8d16c92eb2082bfe7eda954
+  packings.csv.provenance.json: 86f8ee79878cdeee49bc93f13057bc9b26ae78c38467d6c8d2e8072d3aa7ecd5
+  paper_comparison.csv: 9872ad9aa1604b889ee416eb3443c8c130f5ab6e29c4a558806eaf7e20ccbe01
+  paper_comparison.csv.provenance.json: 40b5b9784a792043740cc74fb3c41d5c2aabb50c9b9eec727be283a0d9b7c92d
+  rlp.csv: 432709fc98fb7d8e9e9c7a7e359d7c972db0fa3b424bc09c09fa1dc141b96d47
+  rlp.csv.provenance.json: 673444550470c3191a829a86f91a13116189ad6d2fd67cb147c0167ed69d84c2
+  s_rcp.json: 11bf0d453af1c9f6eadcd3cdbad575277df2eb976ce252d11fdeebd0e8c09a31
+  shannon.csv: 6f8691e2ba205a9bf226c5aecd328d2a1e5dac2c238c969ab6eba2e0491ca833
+  shannon.csv.provenance.json: a288bb8aef5e546608af97a91d1ba81c0893a567a59af278f8342ac161b7ff98
+  shannon_entropy.csv: 1a59345d1db2a75ebcf3baa200e872822f4a01608b0ce7862bf1361b93137a1b
+  shannon_entropy.csv.provenance.json: 7ef6b0961b3f63c0757679aed9d7975f7c3454d6c368d8f7c25266a7bfe7190a
+  shannon_readings.csv: 79fdfb63599aeed874012b66b75c38cf1eef3b475af89c9c0b0f5da3052e5689
+  shannon_readings.csv.provenance.json: a288bb8aef5e546608af97a91d1ba81c0893a567a59af278f8342ac161b7ff98
+  shannon_thresholds.csv: b8571a3be0bdc15aedd921ee10a56845fc857637843ad4f44890c88d7b2b71b9
+  shannon_thresholds.csv.provenance.json: 7ef6b0961b3f63c0757679aed9d7975f7c3454d6c368d8f7c25266a7bfe7190a
+pages: []
+figures: []
+previous_versions: []
