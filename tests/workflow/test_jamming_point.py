@@ -145,17 +145,28 @@ def test_late_friction_switches_on_at_its_phi(plain, tmp_path, capfd):
     assert (con["ft"] > 0).mean() > 0.5  # and it is frictional
 
 
+def run_ladder(plain, tmp_path, settings=None, deck=None) -> dict:
+    """The jamming_point step on the tiny packing of ``plain``, in tmp_path (jp.json,
+    ladder.csv, work/): the config's ladder settings unless ``settings``, the packing's
+    force tolerance with the < 2 contacts rattler rule, the deck of the repository unless
+    ``deck``. Returns the record."""
+    cfg, sp_id, _, out = plain
+    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
+    return jamming_point_step(
+        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
+        tmp_path / "ladder.csv", sp=sp_id,
+        settings=settings if settings is not None else copy.deepcopy(cfg["jamming_point"]),
+        criteria=crit, lammps=cfg["lammps"], work_dir=tmp_path / "work",
+        **({"deck": deck} if deck is not None else {}),
+    )  # fmt: skip
+
+
 def test_jamming_point_of_a_tiny_frictional_packing(plain, tmp_path):
     cfg, sp_id, s, out = plain
     # a loading branch to 1e-5 first (the default has none)
     settings = {**copy.deepcopy(cfg["jamming_point"]), "p_stop": 3e-8, "rungs_per_decade": 3,
                 "p_top": 1e-5}  # fmt: skip
-    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
-    rec = jamming_point_step(
-        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
-        tmp_path / "ladder.csv", sp=sp_id, settings=settings, criteria=crit,
-        lammps=cfg["lammps"], work_dir=tmp_path / "work",
-    )  # fmt: skip
+    rec = run_ladder(plain, tmp_path, settings)
     lad = pd.read_csv(tmp_path / "ladder.csv")
     # rung 0 is the packing itself, restored with its tangential contact history: the same
     # pressure and the same (small) net force as when it was jammed
@@ -241,12 +252,7 @@ def test_an_unjamming_dilation_is_bisected_back_from_the_last_jammed_rung(plain,
     cfg, sp_id, s, out = plain
     deck = edited_deck(tmp_path, "variable unload_fraction index 0.6 ",
                        "variable unload_fraction index 30 ")  # fmt: skip
-    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
-    rec = jamming_point_step(
-        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
-        tmp_path / "ladder.csv", sp=sp_id, settings=copy.deepcopy(cfg["jamming_point"]),
-        criteria=crit, lammps=cfg["lammps"], work_dir=tmp_path / "work", deck=deck,
-    )  # fmt: skip
+    rec = run_ladder(plain, tmp_path, deck=deck)
     lad = pd.read_csv(tmp_path / "ladder.csv")
     unload = lad[lad["branch"] == "unload"]
     unjammed, jammed = unload[~unload["jammed"]], unload[unload["jammed"]]
@@ -275,12 +281,7 @@ def test_a_packing_made_below_p_stop_still_gets_its_limit(plain, tmp_path):
     cfg, sp_id, s, out = plain
     settings = {**copy.deepcopy(cfg["jamming_point"]), "p_stop": 1.0}
     assert s["pstar"] < settings["p_stop"]
-    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
-    rec = jamming_point_step(
-        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
-        tmp_path / "ladder.csv", sp=sp_id, settings=settings, criteria=crit,
-        lammps=cfg["lammps"], work_dir=tmp_path / "work",
-    )  # fmt: skip
+    rec = run_ladder(plain, tmp_path, settings)
     lad = pd.read_csv(tmp_path / "ladder.csv")
     unload = lad[(lad["branch"] == "unload") & lad["jammed"] & lad["settled"]]
     assert len(unload) >= settings["min_rungs"] or not lad["jammed"].all()
@@ -299,13 +300,8 @@ def test_a_ladder_cut_at_max_rungs_says_so(plain, tmp_path, caplog):
     cfg, sp_id, s, out = plain
     deck = edited_deck(tmp_path, "variable max_rungs    index 40\n",
                        "variable max_rungs    index 2\n")  # fmt: skip
-    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
     settings = copy.deepcopy(cfg["jamming_point"])
-    rec = jamming_point_step(
-        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
-        tmp_path / "ladder.csv", sp=sp_id, settings=settings, criteria=crit,
-        lammps=cfg["lammps"], work_dir=tmp_path / "work", deck=deck,
-    )  # fmt: skip
+    rec = run_ladder(plain, tmp_path, settings, deck=deck)
     lad = pd.read_csv(tmp_path / "ladder.csv")
     assert lad["rung"].tolist() == [0, 1, 2] and lad["jammed"].all()
     assert (lad["branch"] == "unload").sum() == 2 < settings["min_rungs"]
@@ -341,12 +337,7 @@ def test_the_default_ladder_decompresses_the_packing_as_made(plain, tmp_path):
     below the packing's phi."""
     cfg, sp_id, s, out = plain
     assert cfg["jamming_point"]["p_top"] == 0
-    crit = {"force_tol": cfg["jamming"]["force_tol"], "min_contacts": 2}
-    rec = jamming_point_step(
-        out / "final.restart", out / "summary.json", tmp_path / "jp.json",
-        tmp_path / "ladder.csv", sp=sp_id, settings=copy.deepcopy(cfg["jamming_point"]),
-        criteria=crit, lammps=cfg["lammps"], work_dir=tmp_path / "work",
-    )  # fmt: skip
+    rec = run_ladder(plain, tmp_path)
     lad = pd.read_csv(tmp_path / "ladder.csv")
     assert list(lad["branch"]) == ["load"] + ["unload"] * (len(lad) - 1)
     assert lad["phi"].iloc[0] == pytest.approx(s["phi_lammps"], rel=1e-9)
