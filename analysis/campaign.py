@@ -491,16 +491,15 @@ def _rule_fluctuation_window(config: dict) -> list[str]:
     return []
 
 
-def _same_Gamma(a: float, b: float) -> bool:
-    """Two rates are one entry of ``protocol.timestep_by_Gamma`` when equal to 1e-12 relative."""
+def same_Gamma(a: float, b: float) -> bool:
+    """Two compression rates are one (an entry of ``protocol.timestep_by_Gamma``, a measured
+    unit cost) when equal to 1e-12 relative."""
     return math.isclose(a, b, rel_tol=1e-12)
 
 
 def _rule_timestep_by_Gamma(config: dict) -> list[str]:
     keys = [(e["Gamma"], e["mu_min"]) for e in config["protocol"]["timestep_by_Gamma"]]
-    dup = sorted(
-        {(g, m) for g, m in keys if sum(_same_Gamma(g, h) and m == n for h, n in keys) > 1}
-    )
+    dup = sorted({(g, m) for g, m in keys if sum(same_Gamma(g, h) and m == n for h, n in keys) > 1})
     if dup:
         given = ", ".join(f"Gamma {g:g} with mu_min {m:g}" for g, m in dup)
         return [
@@ -619,12 +618,12 @@ def lammps_xmu(mu: float) -> float:
 
 def timestep(protocol: dict, Gamma: float, mu: float) -> float:
     """MD timestep in t0 of a packing at rate Gamma and friction mu: of the
-    ``protocol.timestep_by_Gamma`` entries for that Gamma (``_same_Gamma``) with
+    ``protocol.timestep_by_Gamma`` entries for that Gamma (``same_Gamma``) with
     ``mu >= mu_min``, the one with the largest ``mu_min``; else ``protocol.timestep``."""
     match = [
         e
         for e in protocol["timestep_by_Gamma"]
-        if _same_Gamma(e["Gamma"], Gamma) and mu >= e["mu_min"]
+        if same_Gamma(e["Gamma"], Gamma) and mu >= e["mu_min"]
     ]
     if not match:
         return float(protocol["timestep"])

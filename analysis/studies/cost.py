@@ -24,13 +24,13 @@ core, is printed as its median); compare CPU times between runs.
 from __future__ import annotations
 
 import json
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
+from analysis.campaign import gas_id, same_Gamma, state_points, timestep
 from analysis.studies import write_markdown
 
 SP = re.compile(
@@ -224,23 +224,23 @@ def estimate_campaign(config: dict, units: UnitCosts) -> pd.DataFrame:
     core_h(rule) = sum over its jobs of c(rule) (N / units.N)^a(rule) (dt_unit / dt)^b, with
     a from ``N_EXPONENT`` (0 where absent), b = 1 for the LAMMPS rules gas and packing (the
     MD steps of a protocol go as 1 / dt) and 0 otherwise. Gases are counted once per
-    ``analysis.campaign.gas_id``; packings by Gamma, with dt from
-    ``analysis.campaign.timestep``. A Gamma with no measured cost is an error (no
-    extrapolation in the rate). Returns rows (rule, jobs, core_h), then a row ``total``.
+    ``analysis.campaign.gas_id``; packings by Gamma (matched to a measured one by
+    ``analysis.campaign.same_Gamma``), with dt from ``analysis.campaign.timestep``. A Gamma
+    with no measured cost is an error (no extrapolation in the rate). Returns rows (rule,
+    jobs, core_h), then a row ``total``.
     """
-    from analysis.campaign import gas_id, state_points, timestep
 
-    def scale(rule):
-        return lambda n: (n / units.N) ** N_EXPONENT.get(rule, 0.0)
+    def scale(rule, n):
+        return (n / units.N) ** N_EXPONENT.get(rule, 0.0)
 
     points = state_points(config)
     proto = config["protocol"]
     gases = {gas_id(config, sp): sp["N"] for sp in points.values()}
-    rows = {"gas": [units.gas_s * scale("gas")(n) * units.gas_dt / proto["gas_timestep"]
+    rows = {"gas": [units.gas_s * scale("gas", n) * units.gas_dt / proto["gas_timestep"]
                     for n in gases.values()]}  # fmt: skip
     rows["packing"] = []
     for sp in points.values():
-        known = [g for g in units.packing_s if math.isclose(g, sp["Gamma"], rel_tol=1e-9)]
+        known = [g for g in units.packing_s if same_Gamma(g, sp["Gamma"])]
         if not known:
             raise ValueError(
                 f"no measured packing cost at Gamma = {sp['Gamma']:g} (measured: "
@@ -249,10 +249,10 @@ def estimate_campaign(config: dict, units: UnitCosts) -> pd.DataFrame:
         g = known[0]
         dt = timestep(proto, sp["Gamma"], sp["mu"])
         rows["packing"].append(
-            units.packing_s[g] * scale("packing")(sp["N"]) * units.packing_dt[g] / dt
+            units.packing_s[g] * scale("packing", sp["N"]) * units.packing_dt[g] / dt
         )
     for rule, c in units.per_packing_s.items():
-        rows[rule] = [c * scale(rule)(sp["N"]) for sp in points.values()]
+        rows[rule] = [c * scale(rule, sp["N"]) for sp in points.values()]
     out = pd.DataFrame(
         [{"rule": r, "jobs": len(v), "core_h": sum(v) / 3600} for r, v in rows.items()]
     )
