@@ -47,8 +47,8 @@ UNITS = UnitCosts(
 
 
 def load(path) -> dict:
-    config = check_config_files("config.yaml", [path])
-    update_config(config, load_config_file(path))
+    config = check_config_files("config.yaml")  # {} when absent
+    update_config(config, load_config_file(path))  # checked as it is read
     return validate_config(config)
 
 
