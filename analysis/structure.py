@@ -65,7 +65,7 @@ K_MAX_UNITS = 3.0
 Q6_NEIGHBOURS = 12
 
 
-def box_wave_vectors(box_length, k_max_units: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
+def box_wave_vectors(box_length, k_max_units: float = K_MAX_UNITS) -> tuple[np.ndarray, np.ndarray]:
     """Integer triples n and wave vectors k = 2 pi n / L of the box, one per +-k pair.
 
     Kept: 0 < |k| <= k_max_units 2 pi / L_mean, with L_mean the geometric mean box length
@@ -93,7 +93,7 @@ def box_wave_vectors(box_length, k_max_units: float = 3.0) -> tuple[np.ndarray, 
 
 
 def structure_factor_small_k(
-    positions, box_length, k_max_units: float = 3.0
+    positions, box_length, k_max_units: float = K_MAX_UNITS
 ) -> tuple[np.ndarray, np.ndarray]:
     """S(k) = |sum_j exp(i k . r_j)|^2 / N at every box wave vector of ``box_wave_vectors``.
 
@@ -120,7 +120,7 @@ def structure_factor_small_k(
     return k, np.abs(rho) ** 2 / len(r)
 
 
-def s_kmin(positions, box_length, k_max_units: float = 3.0) -> float:
+def s_kmin(positions, box_length, k_max_units: float = K_MAX_UNITS) -> float:
     """Mean of S(k) over the box wave vectors with 0 < |k| <= k_max_units 2 pi / L."""
     return float(np.mean(structure_factor_small_k(positions, box_length, k_max_units)[1]))
 
@@ -141,7 +141,9 @@ def freud_system(positions, box_length) -> tuple[freud.box.Box, np.ndarray, floa
     return box, box.wrap(r / a - (L / a) / 2), a
 
 
-def q6_global(positions, box_length, r_max: float | None = None, num_neighbors: int = 12) -> float:
+def q6_global(
+    positions, box_length, r_max: float | None = None, num_neighbors: int = Q6_NEIGHBOURS
+) -> float:
     """Global Steinhardt Q6 (freud ``Steinhardt(6).order``, see the module docstring).
 
     Neighbours: all pairs closer than ``r_max`` (same unit as positions) when it is given,
